@@ -1,0 +1,46 @@
+cmake_minimum_required(VERSION 3.25)
+project(quell VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Vibration-free machine commands: paths, profiles, input shapers, flexible-machine simulation")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(QUELL_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(QUELL_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(QUELL_BUILD_EXAMPLES "Build the examples" ON)
+option(QUELL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(QUELL_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+include(cmake/QuellDependencies.cmake)
+include(cmake/QuellModule.cmake)
+
+# Modules, in data-flow order (each depends only on those before it).
+add_subdirectory(core)
+add_subdirectory(geometry)
+add_subdirectory(profiles)
+add_subdirectory(shaping)
+add_subdirectory(planner)
+add_subdirectory(dynamics)
+add_subdirectory(evaluation)
+add_subdirectory(io)
+add_subdirectory(apps)
+
+if(QUELL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(QUELL_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+if(QUELL_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()

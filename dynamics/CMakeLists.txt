@@ -1,0 +1,1 @@
+# module dynamics: filled in by its owner

@@ -1,0 +1,1 @@
+# module evaluation: filled in by its owner

@@ -1,0 +1,1 @@
+# module io: filled in by its owner

@@ -1,0 +1,1 @@
+# module planner: filled in by its owner

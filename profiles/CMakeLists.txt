@@ -1,0 +1,1 @@
+# module profiles: filled in by its owner

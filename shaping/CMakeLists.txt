@@ -1,0 +1,1 @@
+# module shaping: filled in by its owner

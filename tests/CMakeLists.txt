@@ -1,0 +1,22 @@
+include(GoogleTest)
+
+# quell_add_test(NAME SOURCES ... LIBS ...): one GoogleTest executable, tests registered with ctest.
+function(quell_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
+  target_compile_options(${name} PRIVATE -Wall -Wextra)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+endfunction()
+
+# One folder per module; each folder owns its CMakeLists.txt.
+add_subdirectory(core)
+add_subdirectory(geometry)
+add_subdirectory(profiles)
+add_subdirectory(shaping)
+add_subdirectory(planner)
+add_subdirectory(dynamics)
+add_subdirectory(evaluation)
+add_subdirectory(io)
+add_subdirectory(smoke)
+add_subdirectory(cli)

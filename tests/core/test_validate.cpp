@@ -1,0 +1,49 @@
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "quell/core/validate.hpp"
+
+namespace {
+
+std::string message_of(void (*f)()) {
+  try {
+    f();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "<no exception>";
+}
+
+TEST(Validate, PositiveNamesFunctionParameterValueUnitAndRule) {
+  auto msg = message_of([] { quell::require_positive("shaping::design_zv", "frequency_hz", -3.0, "Hz"); });
+  EXPECT_EQ(msg, "shaping::design_zv: frequency_hz = -3 Hz must be finite and > 0");
+}
+
+TEST(Validate, NanAndInfinityAreRejected) {
+  EXPECT_THROW(quell::require_positive("f", "x", std::nan(""), "m"), std::invalid_argument);
+  EXPECT_THROW(quell::require_finite("f", "x", std::numeric_limits<double>::infinity()),
+               std::invalid_argument);
+  EXPECT_THROW(quell::require_non_negative("f", "x", -1e-300), std::invalid_argument);
+  EXPECT_NO_THROW(quell::require_non_negative("f", "x", 0.0));
+  EXPECT_NO_THROW(quell::require_positive("f", "x", 1e-300));
+}
+
+TEST(Validate, DampingIsHalfOpenUnitInterval) {
+  EXPECT_NO_THROW(quell::require_damping("f", "zeta", 0.0));
+  EXPECT_NO_THROW(quell::require_damping("f", "zeta", 0.999));
+  auto msg = message_of([] { quell::require_damping("g", "zeta", 1.0); });
+  EXPECT_EQ(msg, "g: zeta = 1 must be finite and in [0, 1)");
+  EXPECT_THROW(quell::require_damping("f", "zeta", -0.01), std::invalid_argument);
+}
+
+TEST(Validate, NumbersRoundTrip) {
+  EXPECT_EQ(quell::format_number(0.1), "0.1");
+  EXPECT_EQ(quell::format_number(2.0), "2");
+  EXPECT_EQ(std::stod(quell::format_number(1.0 / 3.0)), 1.0 / 3.0);
+}
+
+}  // namespace
