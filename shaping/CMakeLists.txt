@@ -1,1 +1,5 @@
-# module shaping: filled in by its owner
+quell_add_module(shaping
+  SOURCES src/impulse_sequence.cpp src/analysis.cpp src/closed_form.cpp src/hump_ei.cpp
+          src/design.cpp src/apply.cpp
+  DEPENDS quell::core
+  PRIVATE_DEPENDS Eigen3::Eigen)

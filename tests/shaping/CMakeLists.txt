@@ -1,1 +1,4 @@
-# tests for shaping
+quell_add_test(test_shaping
+  SOURCES test_impulse_sequence.cpp test_analysis.cpp test_closed_form.cpp test_hump_ei.cpp
+          test_apply.cpp
+  LIBS quell::shaping)

@@ -1,0 +1,81 @@
+#pragma once
+/// Analysis of impulse sequences: residual vibration, sensitivity, insensitivity,
+/// vector diagrams and frequency response. Frequencies in Hz (undamped natural
+/// frequency f_n), damping ratio zeta in [0, 1), times in s.
+
+#include <complex>
+#include <cstddef>
+#include <vector>
+
+#include "quell/core/expected.hpp"
+#include "quell/shaping/impulse_sequence.hpp"
+
+namespace quell::shaping {
+
+/// Residual vibration of a mode (frequency_hz, zeta) after the sequence, as a fraction
+/// of the vibration an unshaped unit step leaves (DIGEST §2, report Eq. 1 of the
+/// negative-shaper section), divided by the sequence's gain:
+///   V = exp(-zeta w t_n) |sum A_i exp(zeta w t_i) exp(i w_d t_i)| / |sum A_i|.
+/// Throws std::invalid_argument for frequency_hz <= 0, non-finite, or zeta outside [0, 1).
+double residual_vibration(const ImpulseSequence& seq, double frequency_hz, double zeta);
+
+/// The same residual for many frequencies, without re-validating the sequence.
+/// Used by the sensitivity curve and the design engine's checks.
+void residual_vibration(const ImpulseSequence& seq, const double* frequency_hz, std::size_t count,
+                        double zeta, double* residual_out);
+
+struct SensitivityPoint {
+  double frequency_hz = 0.0;
+  double residual = 0.0;  ///< fraction of the unshaped vibration
+};
+
+/// Residual vibration at `count` evenly spaced frequencies from f_lo_hz to f_hi_hz
+/// (inclusive), damping held at zeta (report: "Sensitivity to Errors in Natural Frequency").
+std::vector<SensitivityPoint> sensitivity_curve(const ImpulseSequence& seq, double zeta,
+                                                double f_lo_hz, double f_hi_hz,
+                                                std::size_t count);
+
+/// Band of frequencies with residual <= level around the modelling frequency.
+struct InsensitivityBand {
+  double level = 0.05;  ///< vibration level, fraction
+  double low = 0.0;     ///< lower band edge / modelling frequency
+  double high = 0.0;    ///< upper band edge / modelling frequency
+  double width = 0.0;   ///< high - low: the insensitivity I
+};
+
+/// Insensitivity at `level`: the connected band of frequencies containing the modelling
+/// frequency on which the residual is <= level (1e-9 slack for shapers whose hump touches
+/// the level exactly), its edges normalised by the modelling frequency (DIGEST §2).
+/// Edges are found by stepping outward in ratio steps of 1e-3 and bisecting to 1e-12.
+/// No solution when the residual at the modelling frequency already exceeds the level,
+/// or the band is not bounded by a ratio of 100 above.
+Expected<InsensitivityBand> insensitivity(const ImpulseSequence& seq, double frequency_hz,
+                                          double zeta, double level = 0.05);
+
+/// One vector of a vector diagram (report "Vector Diagrams", "The Effects of Damping").
+struct DiagramVector {
+  double time_s = 0.0;
+  double amplitude = 0.0;            ///< A_i
+  double angle_rad = 0.0;            ///< theta_i = w_d t_i (Eq. 3)
+  double effective_amplitude = 0.0;  ///< A_i exp(zeta w t_i) (Eq. 6)
+  double x = 0.0;                    ///< effective_amplitude cos(theta_i)
+  double y = 0.0;                    ///< effective_amplitude sin(theta_i)
+};
+
+struct VectorDiagram {
+  double frequency_hz = 0.0;
+  double zeta = 0.0;
+  std::vector<DiagramVector> vectors;
+  double resultant_x = 0.0;  ///< sum of x (Eq. 8)
+  double resultant_y = 0.0;  ///< sum of y
+  /// exp(-zeta w t_n) |R| / gain: equals residual_vibration().
+  double residual = 0.0;
+};
+
+VectorDiagram vector_diagram(const ImpulseSequence& seq, double frequency_hz, double zeta);
+
+/// Frequency response of the sequence as a filter, S(i w) = sum A_i exp(-i w t_i), at a
+/// frequency in Hz. |S| is how much the shaper attenuates a sinusoidal command (a circle).
+std::complex<double> frequency_response(const ImpulseSequence& seq, double frequency_hz);
+
+}  // namespace quell::shaping

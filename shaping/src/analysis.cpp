@@ -1,0 +1,156 @@
+#include "quell/shaping/analysis.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "quell/core/units.hpp"
+#include "quell/core/validate.hpp"
+
+namespace quell::shaping {
+
+namespace {
+
+void validate_mode(const char* where, double frequency_hz, double zeta) {
+  require_positive(where, "frequency_hz", frequency_hz, "Hz");
+  require_damping(where, "zeta", zeta);
+}
+
+// exp(-zeta w t_n) |sum A_i exp(zeta w t_i) exp(i w_d t_i)|, written with the exponent
+// referred to t_n so that it never overflows for long sequences or high damping.
+double unnormalised_residual(const ImpulseSequence& seq, double w, double zeta) {
+  const double wd = w * std::sqrt(1.0 - zeta * zeta);
+  const double tn = seq.last_time_s();
+  double c = 0.0;
+  double s = 0.0;
+  for (const Impulse& imp : seq.impulses()) {
+    const double decay = std::exp(-zeta * w * (tn - imp.time_s));
+    c += imp.amplitude * decay * std::cos(wd * imp.time_s);
+    s += imp.amplitude * decay * std::sin(wd * imp.time_s);
+  }
+  return std::hypot(c, s);
+}
+
+}  // namespace
+
+double residual_vibration(const ImpulseSequence& seq, double frequency_hz, double zeta) {
+  validate_mode("shaping::residual_vibration", frequency_hz, zeta);
+  return unnormalised_residual(seq, rad_per_s(frequency_hz), zeta) / std::abs(seq.gain());
+}
+
+void residual_vibration(const ImpulseSequence& seq, const double* frequency_hz, std::size_t count,
+                        double zeta, double* residual_out) {
+  require_damping("shaping::residual_vibration", "zeta", zeta);
+  const double g = std::abs(seq.gain());
+  for (std::size_t k = 0; k < count; ++k) {
+    require_positive("shaping::residual_vibration", "frequency_hz", frequency_hz[k], "Hz");
+    residual_out[k] = unnormalised_residual(seq, rad_per_s(frequency_hz[k]), zeta) / g;
+  }
+}
+
+std::vector<SensitivityPoint> sensitivity_curve(const ImpulseSequence& seq, double zeta,
+                                                double f_lo_hz, double f_hi_hz,
+                                                std::size_t count) {
+  constexpr const char* kWhere = "shaping::sensitivity_curve";
+  require_positive(kWhere, "f_lo_hz", f_lo_hz, "Hz");
+  require_positive(kWhere, "f_hi_hz", f_hi_hz, "Hz");
+  if (!(f_hi_hz > f_lo_hz))
+    fail_input(kWhere, "f_hi_hz = " + format_number(f_hi_hz) + " Hz must be > f_lo_hz = " +
+                           format_number(f_lo_hz) + " Hz");
+  require_count_at_least(kWhere, "count", count, 2);
+  require_damping(kWhere, "zeta", zeta);
+  std::vector<SensitivityPoint> out(count);
+  const double g = std::abs(seq.gain());
+  for (std::size_t k = 0; k < count; ++k) {
+    const double f =
+        f_lo_hz + (f_hi_hz - f_lo_hz) * static_cast<double>(k) / static_cast<double>(count - 1);
+    out[k] = {f, unnormalised_residual(seq, rad_per_s(f), zeta) / g};
+  }
+  return out;
+}
+
+Expected<InsensitivityBand> insensitivity(const ImpulseSequence& seq, double frequency_hz,
+                                          double zeta, double level) {
+  constexpr const char* kWhere = "shaping::insensitivity";
+  validate_mode(kWhere, frequency_hz, zeta);
+  require_in_range(kWhere, "level", level, 0.0, false, 1.0, false);
+  constexpr double kSlack = 1e-9;
+  constexpr double kStep = 1e-3;
+  constexpr double kMaxRatio = 100.0;
+  const double w = rad_per_s(frequency_hz);
+  const double g = std::abs(seq.gain());
+  auto inside = [&](double ratio) {
+    return unnormalised_residual(seq, w * ratio, zeta) / g <= level + kSlack;
+  };
+  if (!inside(1.0))
+    return no_solution("residual vibration at the modelling frequency is " +
+                       format_number(unnormalised_residual(seq, w, zeta) / g) +
+                       ", above the level " + format_number(level) + ": there is no band");
+  // Finds the edge between an inside ratio `in` and an outside ratio `out` by bisection.
+  auto bisect = [&](double in, double out) {
+    for (int it = 0; it < 200 && std::abs(out - in) > 1e-12; ++it) {
+      const double mid = 0.5 * (in + out);
+      (inside(mid) ? in : out) = mid;
+    }
+    return 0.5 * (in + out);
+  };
+  double lo = 1.0;
+  while (true) {
+    const double next = lo - kStep;
+    if (next <= 0.0) {
+      lo = bisect(lo, 0.0);  // residual at zero frequency is 1 (unity gain): always outside
+      break;
+    }
+    if (!inside(next)) {
+      lo = bisect(lo, next);
+      break;
+    }
+    lo = next;
+  }
+  double hi = 1.0;
+  while (true) {
+    const double next = hi + kStep;
+    if (next > kMaxRatio)
+      return no_solution("the band at level " + format_number(level) +
+                         " is not bounded below 100 times the modelling frequency");
+    if (!inside(next)) {
+      hi = bisect(hi, next);
+      break;
+    }
+    hi = next;
+  }
+  return InsensitivityBand{level, lo, hi, hi - lo};
+}
+
+VectorDiagram vector_diagram(const ImpulseSequence& seq, double frequency_hz, double zeta) {
+  validate_mode("shaping::vector_diagram", frequency_hz, zeta);
+  const double w = rad_per_s(frequency_hz);
+  const double wd = w * std::sqrt(1.0 - zeta * zeta);
+  VectorDiagram d;
+  d.frequency_hz = frequency_hz;
+  d.zeta = zeta;
+  for (const Impulse& imp : seq.impulses()) {
+    DiagramVector v;
+    v.time_s = imp.time_s;
+    v.amplitude = imp.amplitude;
+    v.angle_rad = wd * imp.time_s;
+    v.effective_amplitude = imp.amplitude * std::exp(zeta * w * imp.time_s);
+    v.x = v.effective_amplitude * std::cos(v.angle_rad);
+    v.y = v.effective_amplitude * std::sin(v.angle_rad);
+    d.resultant_x += v.x;
+    d.resultant_y += v.y;
+    d.vectors.push_back(v);
+  }
+  d.residual = std::exp(-zeta * w * seq.last_time_s()) * std::hypot(d.resultant_x, d.resultant_y) /
+               std::abs(seq.gain());
+  return d;
+}
+
+std::complex<double> frequency_response(const ImpulseSequence& seq, double frequency_hz) {
+  require_finite("shaping::frequency_response", "frequency_hz", frequency_hz, "Hz");
+  const double w = rad_per_s(frequency_hz);
+  std::complex<double> s{0.0, 0.0};
+  for (const Impulse& imp : seq.impulses()) s += imp.amplitude * std::polar(1.0, -w * imp.time_s);
+  return s;
+}
+
+}  // namespace quell::shaping

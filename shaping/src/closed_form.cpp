@@ -1,0 +1,118 @@
+#include "quell/shaping/closed_form.hpp"
+
+#include <cmath>
+#include <vector>
+
+#include "quell/core/units.hpp"
+#include "quell/core/validate.hpp"
+
+namespace quell::shaping {
+
+namespace {
+
+void validate(const char* where, double frequency_hz, double zeta) {
+  require_positive(where, "frequency_hz", frequency_hz, "Hz");
+  require_damping(where, "zeta", zeta);
+}
+
+void validate_vtol(const char* where, double vtol) {
+  require_in_range(where, "vtol", vtol, 0.0, false, 1.0, false);
+}
+
+ImpulseSequence make(const std::vector<double>& amplitudes, const std::vector<double>& times) {
+  std::vector<Impulse> imps;
+  double sum = 0.0;
+  for (double a : amplitudes) sum += a;
+  for (std::size_t i = 0; i < amplitudes.size(); ++i) imps.push_back({times[i], amplitudes[i] / sum});
+  return ImpulseSequence(std::move(imps));
+}
+
+}  // namespace
+
+ImpulseSequence zv_derivative(double frequency_hz, double zeta, int derivatives) {
+  constexpr const char* kWhere = "shaping::zv_derivative";
+  validate(kWhere, frequency_hz, zeta);
+  if (derivatives < 0 || derivatives > 16)
+    fail_input(kWhere, "derivatives = " + std::to_string(derivatives) + " must be in [0, 16]");
+  const double k = std::exp(-zeta * kPi / std::sqrt(1.0 - zeta * zeta));
+  const double half_td = 0.5 * damped_period_s(frequency_hz, zeta);
+  const int n = derivatives + 1;
+  std::vector<double> amps;
+  std::vector<double> times;
+  double binom = 1.0;
+  for (int i = 0; i <= n; ++i) {
+    amps.push_back(binom * std::pow(k, i));
+    times.push_back(i * half_td);
+    binom = binom * (n - i) / (i + 1);
+  }
+  return make(amps, times);
+}
+
+ImpulseSequence mzv(double frequency_hz, double zeta) {
+  validate("shaping::mzv", frequency_hz, zeta);
+  const double k = std::exp(-0.75 * zeta * kPi / std::sqrt(1.0 - zeta * zeta));
+  const double td = damped_period_s(frequency_hz, zeta);
+  const double a1 = 1.0 - 1.0 / std::sqrt(2.0);
+  const double a2 = std::sqrt(2.0) - 1.0;
+  return make({a1, a2 * k, a1 * k * k}, {0.0, 0.375 * td, 0.75 * td});
+}
+
+ImpulseSequence ei_undamped(double frequency_hz, double vtol) {
+  validate("shaping::ei_undamped", frequency_hz, 0.0);
+  validate_vtol("shaping::ei_undamped", vtol);
+  const double t = 1.0 / frequency_hz;
+  return make({(1 + vtol) / 4, (1 - vtol) / 2, (1 + vtol) / 4}, {0.0, 0.5 * t, t});
+}
+
+ImpulseSequence ei_fit(double frequency_hz, double zeta, double vtol) {
+  validate("shaping::ei_fit", frequency_hz, zeta);
+  validate_vtol("shaping::ei_fit", vtol);
+  const double v = vtol;
+  const double z = zeta;
+  const double td = damped_period_s(frequency_hz, zeta);
+  const double a1 = 0.2497 + 0.2496 * v + 0.8001 * z + 1.233 * v * z + 0.4960 * z * z +
+                    3.173 * v * z * z;
+  const double a3 = 0.2515 + 0.2147 * v - 0.8325 * z + 1.415 * v * z + 0.8518 * z * z -
+                    4.901 * v * z * z;
+  const double a2 = 1.0 - (a1 + a3);
+  const double t2 = (0.5000 + 0.4616 * v * z + 4.262 * v * z * z + 1.756 * v * z * z * z +
+                     8.578 * v * v * z - 108.6 * v * v * z * z + 337.0 * v * v * z * z * z) *
+                    td;
+  return make({a1, a2, a3}, {0.0, t2, td});
+}
+
+ImpulseSequence ei2_undamped(double frequency_hz, double vtol) {
+  validate("shaping::ei2_undamped", frequency_hz, 0.0);
+  validate_vtol("shaping::ei2_undamped", vtol);
+  const double v2 = vtol * vtol;
+  const double x = std::cbrt(v2 * (std::sqrt(1.0 - v2) + 1.0));
+  const double a1 = (3 * x * x + 2 * x + 3 * v2) / (16 * x);
+  const double t = 1.0 / frequency_hz;
+  return make({a1, 0.5 - a1, 0.5 - a1, a1}, {0.0, 0.5 * t, t, 1.5 * t});
+}
+
+ImpulseSequence ei2_fit_v5(double frequency_hz, double zeta) {
+  validate("shaping::ei2_fit_v5", frequency_hz, zeta);
+  const double z = zeta;
+  const double td = damped_period_s(frequency_hz, zeta);
+  const double a1 = 0.1608 + 0.7475 * z + 1.948 * z * z - 0.4882 * z * z * z;
+  const double a3 = 0.3394 - 0.5466 * z - 1.1354 * z * z + 2.6167 * z * z * z;
+  const double a4 = 0.1589 - 0.5255 * z + 0.4152 * z * z + 1.0164 * z * z * z;
+  const double a2 = 1.0 - (a1 + a3 + a4);
+  const double t2 = (0.5000 + 0.1426 * z - 0.6243 * z * z + 6.590 * z * z * z) * td;
+  const double t3 = (1.0 + 0.17226 * z - 1.725 * z * z + 10.058 * z * z * z) * td;
+  return make({a1, a2, a3, a4}, {0.0, t2, t3, 1.5 * td});
+}
+
+ImpulseSequence ei3_undamped(double frequency_hz, double vtol) {
+  validate("shaping::ei3_undamped", frequency_hz, 0.0);
+  validate_vtol("shaping::ei3_undamped", vtol);
+  const double v = vtol;
+  const double a1 = (1 + 3 * v + 2 * std::sqrt(2 * v * (v + 1))) / 16;
+  const double a2 = (1 - v) / 4;
+  const double a3 = 1 - 2 * (a1 + a2);
+  const double t = 1.0 / frequency_hz;
+  return make({a1, a2, a3, a2, a1}, {0.0, 0.5 * t, t, 1.5 * t, 2 * t});
+}
+
+}  // namespace quell::shaping
