@@ -1,1 +1,4 @@
-# module dynamics: filled in by its owner
+quell_add_module(dynamics
+  SOURCES src/axis_model.cpp src/simulate.cpp
+  DEPENDS quell::core
+  PRIVATE_DEPENDS Eigen3::Eigen)
