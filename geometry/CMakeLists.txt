@@ -1,1 +1,4 @@
-# module geometry: filled in by its owner
+# quell::geometry: paths of lines and arcs, shape generators, distance queries (Eigen + std).
+quell_add_module(geometry
+  SOURCES src/segment.cpp src/path.cpp src/shapes.cpp
+  DEPENDS quell::core Eigen3::Eigen)

@@ -1,1 +1,5 @@
-# module profiles: filled in by its owner
+# quell::profiles: trapezoidal, S-curve and parabolic rest-to-rest moves and their vibration
+# metrics (report CR-189439, "Tuning Trapezoidal, S-Curve, and Parabolic Profiles").
+quell_add_module(profiles
+  SOURCES src/profile.cpp
+  DEPENDS quell::core)
