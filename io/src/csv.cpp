@@ -1,0 +1,73 @@
+#include "quell/io/csv.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "quell/core/validate.hpp"
+#include "quell/io/file.hpp"
+
+namespace quell::io {
+namespace {
+
+constexpr std::string_view kWhere = "quell::io::format_csv";
+
+std::string column_name(const std::vector<std::string>& headers, std::size_t c) {
+  return "column " + std::to_string(c) + " ('" + headers[c] + "')";
+}
+
+void validate_table(const std::vector<std::string>& headers,
+                    const std::vector<std::vector<double>>& columns) {
+  if (headers.size() != columns.size())
+    fail_input(kWhere, "headers.size() = " + std::to_string(headers.size()) +
+                           " must equal columns.size() = " + std::to_string(columns.size()));
+  require_count_at_least(kWhere, "columns.size()", columns.size(), 1);
+  for (std::size_t c = 0; c < headers.size(); ++c) {
+    if (headers[c].empty())
+      fail_input(kWhere, "headers[" + std::to_string(c) + "] is empty; name it with its unit");
+    if (headers[c].find_first_of(",\"\r\n") != std::string::npos)
+      fail_input(kWhere, "headers[" + std::to_string(c) + "] = '" + headers[c] +
+                             "' must not contain ',', '\"', CR or LF");
+  }
+  const std::size_t rows = columns[0].size();
+  for (std::size_t c = 1; c < columns.size(); ++c)
+    if (columns[c].size() != rows)
+      fail_input(kWhere, column_name(headers, c) + " has " + std::to_string(columns[c].size()) +
+                             " values but " + column_name(headers, 0) + " has " +
+                             std::to_string(rows) + "; all columns must have the same length");
+  for (std::size_t c = 0; c < columns.size(); ++c)
+    for (std::size_t r = 0; r < rows; ++r)
+      if (!std::isfinite(columns[c][r]))
+        fail_input(kWhere, column_name(headers, c) + " row " + std::to_string(r) + " = " +
+                               format_number(columns[c][r]) + " must be finite");
+}
+
+}  // namespace
+
+std::string format_csv(const std::vector<std::string>& headers,
+                       const std::vector<std::vector<double>>& columns) {
+  validate_table(headers, columns);
+  const std::size_t rows = columns[0].size();
+  std::string out;
+  // About 12 characters per number is typical for shortest round-trip doubles.
+  out.reserve(16 * headers.size() + rows * columns.size() * 12);
+  for (std::size_t c = 0; c < headers.size(); ++c) {
+    if (c > 0) out += ',';
+    out += headers[c];
+  }
+  out += '\n';
+  for (std::size_t r = 0; r < rows; ++r) {
+    for (std::size_t c = 0; c < columns.size(); ++c) {
+      if (c > 0) out += ',';
+      out += format_number(columns[c][r]);
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+void write_csv(const std::filesystem::path& path, const std::vector<std::string>& headers,
+               const std::vector<std::vector<double>>& columns) {
+  write_file_atomic(path, format_csv(headers, columns));
+}
+
+}  // namespace quell::io
