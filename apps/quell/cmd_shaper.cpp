@@ -1,0 +1,168 @@
+// quell shaper design | analyze
+
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "common.hpp"
+#include "quell/core/validate.hpp"
+#include "quell/io/file.hpp"
+#include "quell/io/shaper_json.hpp"
+#include "quell/io/svg_plot.hpp"
+#include "quell/shaping/analysis.hpp"
+#include "quell/shaping/design.hpp"
+
+namespace quell::cli {
+
+namespace {
+
+struct DesignArgs {
+  std::string family;
+  ModeOptions mode;
+  double vtol = 0.05;
+  bool json = false;
+};
+
+struct AnalyzeArgs {
+  std::optional<std::string> impulses;
+  std::optional<std::string> from;
+  ModeOptions mode;
+  double level = 0.05;
+  bool json = false;
+  std::optional<std::string> svg;
+  double curve_low = 0.0;   // ratio; 0 = automatic
+  double curve_high = 2.0;  // ratio
+  std::size_t curve_points = 401;
+};
+
+void run_design(const DesignArgs& a) {
+  const shaping::Family family = shaping::parse_family(a.family);
+  shaping::ShaperSpec spec{{a.mode.frequency_hz(), a.mode.zeta}, a.vtol};
+  const shaping::Shaper s = value_or_fail(shaping::design(family, spec));
+  if (a.json) {
+    print_json(io::shaper_to_json(s));
+    return;
+  }
+  std::cout << shaping::to_string(s.family) << " shaper for " << format_number(spec.mode.frequency_hz)
+            << " Hz, zeta " << format_number(spec.mode.zeta);
+  if (shaping::uses_vtol(family)) std::cout << ", V " << format_number(spec.vtol);
+  std::cout << " (" << shaping::to_string(s.method) << ")\n";
+  std::cout << "  time_s        amplitude\n";
+  for (const auto& i : s.sequence.impulses())
+    std::cout << "  " << std::left << std::setw(14) << format_number(i.time_s) << format_number(i.amplitude) << '\n';
+  std::cout << "duration_s " << format_number(s.sequence.duration_s()) << '\n';
+}
+
+shaping::ImpulseSequence read_sequence(const AnalyzeArgs& a) {
+  if (a.impulses && a.from) fail_input("quell shaper analyze", "give either --impulses or --from, not both");
+  if (a.impulses) return io::parse_impulse_list(*a.impulses);
+  if (!a.from) fail_input("quell shaper analyze", "--impulses \"t1:a1,...\" or --from FILE|- is required");
+  std::string text;
+  if (*a.from == "-") {
+    std::ostringstream ss;
+    ss << std::cin.rdbuf();
+    text = ss.str();
+  } else {
+    std::ifstream in(*a.from);
+    if (!in) fail_input("quell shaper analyze", "--from '" + *a.from + "' cannot be opened");
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    text = ss.str();
+  }
+  nlohmann::ordered_json doc;
+  try {
+    doc = nlohmann::ordered_json::parse(text);
+  } catch (const nlohmann::ordered_json::parse_error& e) {
+    fail_input("quell shaper analyze", std::string("--from is not valid JSON: ") + e.what());
+  }
+  return io::sequence_from_json(doc);
+}
+
+void run_analyze(const AnalyzeArgs& a) {
+  const shaping::ImpulseSequence seq = read_sequence(a);
+  const double f = a.mode.frequency_hz();
+  const double residual = shaping::residual_vibration(seq, f, a.mode.zeta);
+  const auto band = shaping::insensitivity(seq, f, a.mode.zeta, a.level);
+  nlohmann::ordered_json doc{{"schema", io::kAnalysisSchema},
+                     {"frequency_hz", f},
+                     {"zeta", a.mode.zeta},
+                     {"residual", residual},
+                     {"gain", seq.gain()},
+                     {"duration_s", seq.duration_s()},
+                     {"centroid_s", seq.centroid_s()}};
+  if (band) {
+    doc["insensitivity"] = {{"level", band->level}, {"low", band->low}, {"high", band->high}, {"width", band->width}};
+  } else {
+    doc["insensitivity"] = nullptr;
+    doc["insensitivity_reason"] = band.error().reason;
+  }
+  const shaping::VectorDiagram vd = shaping::vector_diagram(seq, f, a.mode.zeta);
+  nlohmann::ordered_json vectors = nlohmann::ordered_json::array();
+  for (const auto& v : vd.vectors)
+    vectors.push_back({{"time_s", v.time_s}, {"amplitude", v.amplitude}, {"angle_rad", v.angle_rad},
+                       {"effective_amplitude", v.effective_amplitude}});
+  doc["vector_diagram"] = {{"vectors", vectors}, {"resultant_x", vd.resultant_x}, {"resultant_y", vd.resultant_y}};
+  if (a.svg) {
+    require_in_range("quell shaper analyze", "--curve-low", a.curve_low, 0.0, true, a.curve_high, false);
+    require_count_at_least("quell shaper analyze", "--curve-points", a.curve_points, 2);
+    const double lo = std::max(a.curve_low, 1e-3);
+    const auto curve = shaping::sensitivity_curve(seq, a.mode.zeta, lo * f, a.curve_high * f, a.curve_points);
+    io::Series s;
+    s.label = "shaper";
+    for (const auto& p : curve) {
+      s.x.push_back(p.frequency_hz / f);
+      s.y.push_back(p.residual);
+    }
+    io::PlotOptions o;
+    o.title = "Sensitivity (zeta " + format_number(a.mode.zeta) + ")";
+    o.x_label = "frequency / modelling frequency";
+    o.y_label = "residual vibration (fraction of unshaped)";
+    o.y_reference_lines = {a.level};
+    o.legend = false;
+    io::write_svg_plot(*a.svg, {s}, o);
+  }
+  if (a.json) {
+    print_json(doc);
+    return;
+  }
+  std::cout << "residual at " << format_number(f) << " Hz, zeta " << format_number(a.mode.zeta) << ": "
+            << format_number(residual) << '\n';
+  if (band)
+    std::cout << "insensitivity at " << format_number(a.level) << ": " << format_number(band->width) << " ("
+              << format_number(band->low) << " to " << format_number(band->high) << ")\n";
+  else
+    std::cout << "insensitivity at " << format_number(a.level) << ": none (" << band.error().reason << ")\n";
+}
+
+}  // namespace
+
+void add_shaper_commands(CLI::App& app) {
+  auto* shaper = app.add_subcommand("shaper", "design and analyse input shapers (impulse sequences)");
+  shaper->require_subcommand(1);
+
+  auto d = std::make_shared<DesignArgs>();
+  auto* design = shaper->add_subcommand("design", "design a shaper of a family for one mode");
+  design->add_option("family", d->family, "zv, zvd, zvdd, zvddd, mzv, ei, ei2, ei3")->required();
+  d->mode.add_to(*design);
+  design->add_option("--vtol", d->vtol, "vibration limit of the EI families (fraction, 0 < V < 1)")
+      ->capture_default_str();
+  design->add_flag("--json", d->json, "print a quell.shaper/1 JSON document");
+  design->callback([d] { run_design(*d); });
+
+  auto a = std::make_shared<AnalyzeArgs>();
+  auto* analyze = shaper->add_subcommand("analyze", "residual vibration, insensitivity and vector diagram of a sequence");
+  analyze->add_option("--impulses", a->impulses, "impulses as \"t1:a1,t2:a2,...\" (s:amplitude)");
+  analyze->add_option("--from", a->from, "read a quell.shaper/1 JSON document from FILE, or - for stdin");
+  a->mode.add_to(*analyze);
+  analyze->add_option("--level", a->level, "vibration level for the insensitivity (fraction)")->capture_default_str();
+  analyze->add_flag("--json", a->json, "print a quell.analysis/1 JSON document");
+  analyze->add_option("--svg", a->svg, "write the sensitivity curve to this SVG file");
+  analyze->add_option("--curve-low", a->curve_low, "lowest frequency ratio of the curve")->capture_default_str();
+  analyze->add_option("--curve-high", a->curve_high, "highest frequency ratio of the curve")->capture_default_str();
+  analyze->add_option("--curve-points", a->curve_points, "points on the curve")->capture_default_str();
+  analyze->callback([a] { run_analyze(*a); });
+}
+
+}  // namespace quell::cli

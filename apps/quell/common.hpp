@@ -1,0 +1,49 @@
+#pragma once
+// Shared pieces of the `quell` command line: exit codes, output helpers, option groups.
+
+#include <iostream>
+#include <optional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "quell/core/expected.hpp"
+
+namespace quell::cli {
+
+/// Exit codes: 0 ok, 1 valid input without a solution, 2 bad input (or a file that cannot
+/// be written/read).
+enum ExitCode : int { kOk = 0, kNoSolution = 1, kBadInput = 2 };
+
+/// Thrown by a command for valid input with no solution; main() maps it to exit 1.
+struct NoSolutionError {
+  std::string reason;
+};
+
+template <class T>
+T value_or_fail(Expected<T> e) {
+  if (!e) throw NoSolutionError{e.error().reason};
+  return std::move(*e);
+}
+
+inline void print_json(const nlohmann::ordered_json& doc) { std::cout << doc.dump(2) << '\n'; }
+
+/// Mode options shared by several commands: --freq or --damped-freq, and --zeta.
+struct ModeOptions {
+  std::optional<double> freq_hz;
+  std::optional<double> damped_freq_hz;
+  double zeta = 0.0;
+  void add_to(CLI::App& app, bool required = true);
+  /// The undamped natural frequency, converting --damped-freq with --zeta; throws
+  /// std::invalid_argument if neither or both are given.
+  [[nodiscard]] double frequency_hz() const;
+};
+
+/// Registers each command's subcommands on `app`; each sets its own callback.
+void add_shaper_commands(CLI::App& app);
+void add_profile_command(CLI::App& app);
+void add_evaluate_command(CLI::App& app);
+void add_demo_command(CLI::App& app);
+
+}  // namespace quell::cli

@@ -1,0 +1,82 @@
+#include "quell/io/shaper_json.hpp"
+
+#include <charconv>
+#include <string>
+#include <vector>
+
+#include "quell/core/validate.hpp"
+
+namespace quell::io {
+
+nlohmann::ordered_json sequence_to_json(const shaping::ImpulseSequence& sequence) {
+  nlohmann::ordered_json imps = nlohmann::ordered_json::array();
+  for (const shaping::Impulse& i : sequence.impulses())
+    imps.push_back({{"time_s", i.time_s}, {"amplitude", i.amplitude}});
+  return {{"schema", kShaperSchema},
+          {"family", "custom"},
+          {"modes", nlohmann::ordered_json::array()},
+          {"impulses", imps},
+          {"duration_s", sequence.duration_s()}};
+}
+
+nlohmann::ordered_json shaper_to_json(const shaping::Shaper& shaper) {
+  nlohmann::ordered_json doc = sequence_to_json(shaper.sequence);
+  doc["family"] = std::string(shaping::to_string(shaper.family));
+  doc["method"] = std::string(shaping::to_string(shaper.method));
+  doc["modes"] = nlohmann::ordered_json::array(
+      {{{"frequency_hz", shaper.spec.mode.frequency_hz}, {"zeta", shaper.spec.mode.zeta}}});
+  if (shaping::uses_vtol(shaper.family)) doc["vtol"] = shaper.spec.vtol;
+  return doc;
+}
+
+shaping::ImpulseSequence sequence_from_json(const nlohmann::ordered_json& doc) {
+  constexpr const char* kWhere = "io::sequence_from_json";
+  if (!doc.is_object()) fail_input(kWhere, "document is not a JSON object");
+  if (!doc.contains("schema") || doc["schema"] != kShaperSchema)
+    fail_input(kWhere, "schema = " + (doc.contains("schema") ? doc["schema"].dump() : std::string("(missing)")) +
+                           " must be \"quell.shaper/1\"");
+  if (!doc.contains("impulses") || !doc["impulses"].is_array())
+    fail_input(kWhere, "impulses must be an array of {time_s, amplitude}");
+  std::vector<shaping::Impulse> imps;
+  const auto& arr = doc["impulses"];
+  for (std::size_t i = 0; i < arr.size(); ++i) {
+    const auto& it = arr[i];
+    if (!it.is_object() || !it.contains("time_s") || !it.contains("amplitude") ||
+        !it["time_s"].is_number() || !it["amplitude"].is_number())
+      fail_input(kWhere, "impulses[" + std::to_string(i) + "] must be {\"time_s\": number, \"amplitude\": number}");
+    imps.push_back({it["time_s"].get<double>(), it["amplitude"].get<double>()});
+  }
+  return shaping::ImpulseSequence(std::move(imps));
+}
+
+namespace {
+double parse_number(std::string_view s, std::string_view item) {
+  while (!s.empty() && s.front() == ' ') s.remove_prefix(1);
+  while (!s.empty() && s.back() == ' ') s.remove_suffix(1);
+  double v = 0.0;
+  const auto res = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (s.empty() || res.ec != std::errc() || res.ptr != s.data() + s.size())
+    fail_input("io::parse_impulse_list",
+               "impulse '" + std::string(item) + "' must be time_s:amplitude with numbers");
+  return v;
+}
+}  // namespace
+
+shaping::ImpulseSequence parse_impulse_list(std::string_view text) {
+  std::vector<shaping::Impulse> imps;
+  std::size_t pos = 0;
+  while (pos <= text.size()) {
+    const std::size_t comma = text.find(',', pos);
+    const std::string_view item = text.substr(pos, comma == std::string_view::npos ? std::string_view::npos : comma - pos);
+    const std::size_t colon = item.find(':');
+    if (colon == std::string_view::npos)
+      fail_input("io::parse_impulse_list",
+                 "impulse '" + std::string(item) + "' must be time_s:amplitude");
+    imps.push_back({parse_number(item.substr(0, colon), item), parse_number(item.substr(colon + 1), item)});
+    if (comma == std::string_view::npos) break;
+    pos = comma + 1;
+  }
+  return shaping::ImpulseSequence(std::move(imps));
+}
+
+}  // namespace quell::io
