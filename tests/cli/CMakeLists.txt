@@ -1,1 +1,4 @@
-# tests for cli
+# End-to-end tests of the `quell` command line: they run the built binary.
+quell_add_test(test_cli SOURCES test_cli.cpp LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(test_cli PRIVATE QUELL_BINARY="$<TARGET_FILE:quell>")
+add_dependencies(test_cli quell)

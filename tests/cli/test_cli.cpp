@@ -1,0 +1,217 @@
+// Runs the quell binary and checks its JSON output, files and exit codes end to end.
+
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+using ::testing::HasSubstr;
+using json = nlohmann::json;
+
+namespace {
+
+struct CliRun {
+  int code = -1;
+  std::string out;
+  std::string err;
+};
+
+std::filesystem::path temp_dir() {
+  static const std::filesystem::path dir = [] {
+    std::random_device rd;
+    auto d = std::filesystem::temp_directory_path() / ("quell-cli-test-" + std::to_string(rd()));
+    std::filesystem::create_directories(d);
+    return d;
+  }();
+  return dir;
+}
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// Runs `quell <args>` through the shell (args are trusted test strings).
+CliRun quell(const std::string& args, const std::string& stdin_from = "") {
+  static int counter = 0;
+  const auto err_file = temp_dir() / ("stderr-" + std::to_string(counter++));
+  std::string cmd = std::string("'") + QUELL_BINARY + "' " + args + " 2>'" + err_file.string() + "'";
+  if (!stdin_from.empty()) cmd = stdin_from + " | " + cmd;
+  CliRun r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (p == nullptr) return r;
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.err = slurp(err_file);
+  return r;
+}
+
+}  // namespace
+
+TEST(Cli, ShaperDesignJsonContract) {
+  const CliRun r = quell("shaper design zvd --freq 2 --zeta 0.05 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json d = json::parse(r.out);
+  EXPECT_EQ(d["schema"], "quell.shaper/1");
+  EXPECT_EQ(d["family"], "zvd");
+  EXPECT_EQ(d["method"], "closed_form");
+  EXPECT_DOUBLE_EQ(d["modes"][0]["frequency_hz"].get<double>(), 2.0);
+  EXPECT_DOUBLE_EQ(d["modes"][0]["zeta"].get<double>(), 0.05);
+  ASSERT_EQ(d["impulses"].size(), 3u);
+  EXPECT_NEAR(d["impulses"][0]["amplitude"].get<double>(), 0.2908, 5e-5);
+  EXPECT_DOUBLE_EQ(d["impulses"][0]["time_s"].get<double>(), 0.0);
+  EXPECT_NEAR(d["duration_s"].get<double>(), 0.5006, 5e-5);
+  double sum = 0;
+  for (const auto& i : d["impulses"]) sum += i["amplitude"].get<double>();
+  EXPECT_NEAR(sum, 1.0, 1e-14);
+}
+
+TEST(Cli, DampedFrequencyIsConvertedExplicitly) {
+  const CliRun a = quell("shaper design zv --damped-freq 1.9975 --zeta 0.05 --json");
+  ASSERT_EQ(a.code, 0) << a.err;
+  EXPECT_NEAR(json::parse(a.out)["modes"][0]["frequency_hz"].get<double>(), 1.9975 / std::sqrt(1 - 0.0025), 1e-12);
+  const CliRun both = quell("shaper design zv --freq 2 --damped-freq 2");
+  EXPECT_EQ(both.code, 2);
+}
+
+TEST(Cli, EveryFamilyDesignsAndEiSaysSolverWhenDamped) {
+  for (const char* f : {"zv", "zvd", "zvdd", "zvddd", "mzv", "ei", "ei2", "ei3"}) {
+    const CliRun r = quell(std::string("shaper design ") + f + " --freq 1.5 --zeta 0.05 --json");
+    ASSERT_EQ(r.code, 0) << f << ": " << r.err;
+    const json d = json::parse(r.out);
+    EXPECT_EQ(d["family"], f);
+    const bool ei = std::string(f).rfind("ei", 0) == 0;
+    EXPECT_EQ(d["method"], ei ? "solver" : "closed_form") << f;
+    EXPECT_EQ(d.contains("vtol"), ei) << f;
+  }
+}
+
+TEST(Cli, DesignPipesIntoAnalyze) {
+  const std::string design = std::string("'") + QUELL_BINARY + "' shaper design ei --freq 1 --vtol 0.05 --json";
+  const CliRun r = quell("shaper analyze --from - --freq 1 --json", design);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json a = json::parse(r.out);
+  EXPECT_EQ(a["schema"], "quell.analysis/1");
+  EXPECT_NEAR(a["residual"].get<double>(), 0.05, 1e-12);
+  EXPECT_NEAR(a["insensitivity"]["width"].get<double>(), 0.3995, 5e-5);
+  EXPECT_NEAR(a["insensitivity"]["low"].get<double>(), 0.8003, 5e-5);
+  EXPECT_NEAR(a["insensitivity"]["high"].get<double>(), 1.1997, 5e-5);
+  EXPECT_DOUBLE_EQ(a["insensitivity"]["level"].get<double>(), 0.05);
+}
+
+TEST(Cli, AnalyzeFromFileAndImpulseListAgree) {
+  const auto file = temp_dir() / "zv.json";
+  const CliRun d = quell("shaper design zv --freq 1 --json");
+  ASSERT_EQ(d.code, 0);
+  std::ofstream(file) << d.out;
+  const CliRun a = quell("shaper analyze --from '" + file.string() + "' --freq 1 --json");
+  const CliRun b = quell("shaper analyze --impulses \"0:0.5,0.5:0.5\" --freq 1 --json");
+  ASSERT_EQ(a.code, 0) << a.err;
+  ASSERT_EQ(b.code, 0) << b.err;
+  EXPECT_NEAR(json::parse(a.out)["insensitivity"]["width"].get<double>(), 0.0637, 5e-5);
+  EXPECT_EQ(json::parse(a.out)["insensitivity"], json::parse(b.out)["insensitivity"]);
+  const auto svg = temp_dir() / "sens.svg";
+  const CliRun c = quell("shaper analyze --impulses \"0:0.5,0.5:0.5\" --freq 1 --svg '" + svg.string() + "'");
+  ASSERT_EQ(c.code, 0) << c.err;
+  EXPECT_THAT(slurp(svg), HasSubstr("<svg"));
+}
+
+TEST(Cli, BadInputExitsTwoAndNamesTheParameter) {
+  const CliRun r = quell("shaper design zv --freq -3");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("frequency_hz = -3 Hz must be finite and > 0"));
+  EXPECT_TRUE(r.out.empty());
+  EXPECT_EQ(quell("shaper design zv --freq nan").code, 2);
+  EXPECT_EQ(quell("shaper design zv --freq 1 --zeta 1").code, 2);
+  const CliRun fam = quell("shaper design zz --freq 1");
+  EXPECT_EQ(fam.code, 2);
+  EXPECT_THAT(fam.err, HasSubstr("family = 'zz' is not one of"));
+  EXPECT_EQ(quell("shaper analyze --impulses \"0:1,-1:1\" --freq 1").code, 2);
+  EXPECT_EQ(quell("shaper analyze --impulses \"0:1,oops\" --freq 1").code, 2);
+  EXPECT_EQ(quell("shaper design zv").code, 2);  // no frequency
+  EXPECT_EQ(quell("profile scurve --distance 1 --vmax 1 --amax 1").code, 2);  // no jerk
+  EXPECT_EQ(quell("no-such-command").code, 2);
+}
+
+TEST(Cli, NoSolutionExitsOne) {
+  const CliRun r = quell("shaper design ei3 --freq 1 --zeta 0.3 --vtol 0.2");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.err, HasSubstr("no solution"));
+}
+
+TEST(Cli, HelpEverywhereExitsZero) {
+  for (const char* args : {"--help", "shaper --help", "shaper design --help", "shaper analyze --help",
+                           "profile --help", "evaluate --help", "demo --help"}) {
+    const CliRun r = quell(args);
+    EXPECT_EQ(r.code, 0) << args;
+    EXPECT_THAT(r.out, HasSubstr("Usage")) << args;
+  }
+}
+
+TEST(Cli, ProfileJsonAndCsv) {
+  const auto csv = temp_dir() / "move.csv";
+  const CliRun r = quell("profile trapezoidal --distance 3 --vmax 2 --amax 2 --freq 1 --json --csv '" + csv.string() + "' --rate 100");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json d = json::parse(r.out);
+  EXPECT_EQ(d["schema"], "quell.profile/1");
+  EXPECT_DOUBLE_EQ(d["duration_s"].get<double>(), 2.5);
+  EXPECT_DOUBLE_EQ(d["metrics"]["m1"].get<double>(), 1.0);  // report Eq. 7, FIG. 70 case
+  EXPECT_DOUBLE_EQ(d["metrics"]["m2"].get<double>(), 1.5);  // Eq. 8 (the report prints 3: DIGEST §3)
+  const std::string text = slurp(csv);
+  EXPECT_EQ(text.substr(0, text.find('\n')), "t_s,x_m,v_m_s,a_m_s2,j_m_s3");
+  EXPECT_THAT(text, HasSubstr("\n2.5,3,0,0,0\n"));
+}
+
+TEST(Cli, EvaluateShapedBeatsUnshaped) {
+  const CliRun u = quell("evaluate --shape square --ratio 1.5 --shaper none --rate 500 --json");
+  const CliRun s = quell("evaluate --shape square --ratio 1.5 --shaper zvd --rate 500 --json");
+  ASSERT_EQ(u.code, 0) << u.err;
+  ASSERT_EQ(s.code, 0) << s.err;
+  const json ju = json::parse(u.out), js = json::parse(s.out);
+  EXPECT_EQ(js["schema"], "quell.evaluation/1");
+  EXPECT_EQ(js["conditions"]["shaper"], "zvd");
+  EXPECT_LT(js["contour_error_m"]["rms"].get<double>(), 0.5 * ju["contour_error_m"]["rms"].get<double>());
+  EXPECT_LT(js["residual_m"]["max"].get<double>(), 1e-6);
+  EXPECT_GT(ju["residual_m"]["max"].get<double>(), 1e-2);
+  EXPECT_EQ(quell("evaluate --shape hexagon").code, 2);
+}
+
+TEST(Cli, DemoWritesItsPlotsAndTable) {
+  const auto out = temp_dir() / "demo";
+  const CliRun r = quell("demo --out '" + out.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("circle"));
+  EXPECT_THAT(r.out, HasSubstr("square"));
+  for (const char* f : {"circle_r1.svg", "circle_r1.5.svg", "square_r1.svg", "square_r1.5.svg", "sensitivity.svg",
+                        "circle_r1_error.svg", "square_r1.5_error.svg"}) {
+    const std::string svg = slurp(out / f);
+    EXPECT_THAT(svg, HasSubstr("</svg>")) << f;
+    EXPECT_THAT(svg, HasSubstr("zvd")) << f;
+  }
+  const json d = json::parse(slurp(out / "demo.json"));
+  EXPECT_EQ(d["schema"], "quell.demo/1");
+  ASSERT_EQ(d["results"].size(), 12u);
+  // The table's claim, checked from the JSON: for every shape and ratio, ZVD and EI leave a
+  // smaller contour error and residual vibration than the unshaped command.
+  for (std::size_t i = 0; i < 12; i += 3) {
+    const auto& un = d["results"][i];
+    ASSERT_EQ(un["conditions"]["shaper"], "unshaped");
+    for (std::size_t j = i + 1; j < i + 3; ++j) {
+      const auto& sh = d["results"][j];
+      EXPECT_LT(sh["contour_error_m"]["max"].get<double>(), un["contour_error_m"]["max"].get<double>()) << sh["label"];
+      EXPECT_LT(sh["residual_m"]["max"].get<double>(), 0.1 * un["residual_m"]["max"].get<double>()) << sh["label"];
+    }
+  }
+  EXPECT_EQ(std::filesystem::exists(out / "demo.json.tmp"), false);
+}
