@@ -1,1 +1,4 @@
-# module evaluation: filled in by its owner
+quell_add_module(evaluation
+  SOURCES src/contour.cpp src/study.cpp
+  DEPENDS quell::core quell::geometry quell::planner quell::shaping quell::dynamics
+  PRIVATE_DEPENDS Eigen3::Eigen)

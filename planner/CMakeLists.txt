@@ -1,1 +1,3 @@
-# module planner: filled in by its owner
+quell_add_module(planner
+  SOURCES src/timing.cpp
+  DEPENDS quell::core quell::geometry quell::profiles)

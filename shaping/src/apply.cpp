@@ -1,7 +1,11 @@
 #include "quell/shaping/apply.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <string>
+
+#include "quell/core/validate.hpp"
 
 namespace quell::shaping {
 
@@ -26,6 +30,35 @@ Signal apply(const ImpulseSequence& shaper, const Signal& command) {
     for (std::int64_t k = 0; k < static_cast<std::int64_t>(n_out); ++k)
       y[k] += a0 * sample(k - m) + a1 * sample(k - m - 1);
   }
+  return out;
+}
+
+
+std::vector<ImpulseSequence> align(const std::vector<ImpulseSequence>& shapers,
+                                   DelayAlignment alignment) {
+  if (alignment == DelayAlignment::kNone || shapers.empty()) return shapers;
+  double target = 0.0;
+  for (const ImpulseSequence& s : shapers) target = std::max(target, s.centroid_s());
+  std::vector<ImpulseSequence> out;
+  for (const ImpulseSequence& s : shapers) out.push_back(s.shifted(target - s.centroid_s()));
+  return out;
+}
+
+Trajectory apply(const std::vector<ImpulseSequence>& shapers, const Trajectory& command,
+                 DelayAlignment alignment) {
+  command.validate("shaping::apply", "command");
+  if (shapers.size() != command.axis_count())
+    fail_input("shaping::apply", "shapers has " + std::to_string(shapers.size()) +
+                                     " sequences but the command has " +
+                                     std::to_string(command.axis_count()) + " axes");
+  const std::vector<ImpulseSequence> aligned = align(shapers, alignment);
+  Trajectory out{command.t0_s, command.dt_s, {}};
+  std::size_t n = 0;
+  for (std::size_t a = 0; a < command.axis_count(); ++a) {
+    out.axes.push_back(apply(aligned[a], command.axis(a)).values);
+    n = std::max(n, out.axes.back().size());
+  }
+  for (auto& axis : out.axes) axis.resize(n, axis.back());
   return out;
 }
 

@@ -1,6 +1,8 @@
 #pragma once
 /// Convolution of a uniformly sampled command with an impulse sequence.
 
+#include <vector>
+
 #include "quell/core/signal.hpp"
 #include "quell/shaping/impulse_sequence.hpp"
 
@@ -16,5 +18,26 @@ namespace quell::shaping {
 /// nothing is normalised. Cost O(samples x impulses); no allocation beyond the output.
 /// Throws std::invalid_argument if the command is invalid (see Signal::validate).
 Signal apply(const ImpulseSequence& shaper, const Signal& command);
+
+/// How per-axis shapers of different lengths are lined up in time.
+enum class DelayAlignment {
+  /// Each axis shaped with its own sequence as designed (axes delayed by different amounts).
+  kNone,
+  /// Each sequence delayed so that all impulse centroids coincide with the largest one:
+  /// every axis then lags the unshaped command by the same mean delay, so a slow contour is
+  /// not distorted by a relative time shift between axes (causal; adds at most the
+  /// difference of the centroids).
+  kCentroid,
+};
+
+/// Shapes every axis of a trajectory with its own sequence (shapers.size() must equal the
+/// axis count), aligned as asked; all axes are extended to the same length, holding their
+/// final values. Throws std::invalid_argument for a count mismatch or invalid trajectory.
+Trajectory apply(const std::vector<ImpulseSequence>& shapers, const Trajectory& command,
+                 DelayAlignment alignment);
+
+/// The per-axis sequences after alignment (what apply() convolves with).
+std::vector<ImpulseSequence> align(const std::vector<ImpulseSequence>& shapers,
+                                   DelayAlignment alignment);
 
 }  // namespace quell::shaping

@@ -1,0 +1,76 @@
+#pragma once
+/// Contour error: how far a machine's response strays from the desired path.
+///
+/// Contour error is the distance from each response sample to the NEAREST point of the
+/// desired path (geometry::Path::closest), not the time-synchronised tracking error: a
+/// machine that lags along the path but stays on it has no contour error.
+
+#include <cstddef>
+#include <limits>
+#include <vector>
+
+#include "quell/core/signal.hpp"
+#include "quell/geometry/path.hpp"
+
+namespace quell::evaluation {
+
+/// Which samples are scored: those with window_start_s <= t <= window_end_s.
+struct Window {
+  double start_s = -std::numeric_limits<double>::infinity();
+  double end_s = std::numeric_limits<double>::infinity();
+};
+
+struct ContourStats {
+  double max_m = 0.0;
+  double mean_m = 0.0;
+  double rms_m = 0.0;
+  double p99_m = 0.0;  ///< 99th percentile (nearest rank) of the sample errors
+  std::size_t samples = 0;
+};
+
+/// Per-sample contour error (m) of the first two axes of `response` against `path`, for the
+/// samples inside `window` (in time order). Throws std::invalid_argument for a response with
+/// fewer than 2 axes, an invalid response, or an empty window.
+std::vector<double> contour_errors(const Trajectory& response, const geometry::Path& path,
+                                   const Window& window = {});
+
+/// Statistics of contour_errors().
+ContourStats contour_error(const Trajectory& response, const geometry::Path& path,
+                           const Window& window = {});
+
+/// Statistics of any non-empty set of errors (max, mean, RMS, P99).
+ContourStats summarize(std::vector<double> errors);
+
+/// Circle metrics of the first two axes of a response, over the window.
+struct CircleStats {
+  double nominal_radius_m = 0.0;
+  double r_min_m = 0.0;             ///< min distance from the nominal centre
+  double r_max_m = 0.0;             ///< max distance from the nominal centre
+  double radius_envelope_m = 0.0;   ///< r_max - r_min about the nominal centre (report FIGS. 49-51)
+  double max_radius_deviation_m = 0.0;  ///< max |r - nominal radius| about the nominal centre
+  double lsq_center_x_m = 0.0;      ///< least-squares circle centre (geometric fit)
+  double lsq_center_y_m = 0.0;
+  double lsq_radius_m = 0.0;
+  /// ISO 230-4 circular deviation G: radial width of the band between the two circles about
+  /// the least-squares centre that enclose the response.
+  double circular_deviation_m = 0.0;
+};
+
+/// Throws std::invalid_argument for fewer than 3 samples in the window, a non-positive
+/// nominal radius or a non-finite centre.
+CircleStats circle_metrics(const Trajectory& response, const geometry::Point& nominal_center,
+                           double nominal_radius_m, const Window& window = {});
+
+/// Vibration left after the command has come to rest at time rest_s: the largest distance of
+/// the response from the command's final point, overall and per axis, over t >= rest_s.
+struct ResidualStats {
+  double rest_s = 0.0;
+  double max_m = 0.0;
+  std::vector<double> per_axis_max_m;
+};
+
+/// Throws std::invalid_argument when the axis counts or lengths differ, or no sample lies
+/// at or after rest_s.
+ResidualStats residual_after(const Trajectory& response, const Trajectory& command, double rest_s);
+
+}  // namespace quell::evaluation
