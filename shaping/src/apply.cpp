@@ -37,7 +37,7 @@ Signal apply(const ImpulseSequence& shaper, const Signal& command) {
 std::vector<ImpulseSequence> align(const std::vector<ImpulseSequence>& shapers,
                                    DelayAlignment alignment) {
   if (alignment == DelayAlignment::kNone || shapers.empty()) return shapers;
-  double target = 0.0;
+  double target = shapers.front().centroid_s();
   for (const ImpulseSequence& s : shapers) target = std::max(target, s.centroid_s());
   std::vector<ImpulseSequence> out;
   for (const ImpulseSequence& s : shapers) out.push_back(s.shifted(target - s.centroid_s()));

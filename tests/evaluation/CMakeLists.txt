@@ -1,1 +1,3 @@
-# tests for evaluation
+quell_add_test(test_evaluation
+  SOURCES test_contour.cpp test_circle_metrics.cpp test_residual.cpp test_study.cpp
+  LIBS quell::evaluation)
