@@ -37,7 +37,10 @@ int main() {
   std::printf("move %.3f s, unshaped residual %.3f mm\n", move.duration_s(), unshaped * 1e3);
   bool ok = unshaped > 1e-4;
   for (auto family : {shaping::Family::kZvd, shaping::Family::kEi}) {
-    const auto shaper = shaping::design(family, {{f, zeta}, 0.05});
+    shaping::ShaperSpec spec;
+    spec.mode = {f, zeta};
+    spec.vtol = 0.05;
+    const auto shaper = shaping::design(family, spec);
     if (!shaper) return 1;
     Signal shaped = shaping::apply(shaper->sequence, command);
     shaped.values.resize(command.size() + 1000, shaped.values.back());

@@ -22,6 +22,8 @@ struct DesignArgs {
   std::string family;
   ModeOptions mode;
   double vtol = 0.05;
+  double peak = 1.0;
+  std::optional<int> humps;
   bool json = false;
 };
 
@@ -39,7 +41,11 @@ struct AnalyzeArgs {
 
 void run_design(const DesignArgs& a) {
   const shaping::Family family = shaping::parse_family(a.family);
-  shaping::ShaperSpec spec{{a.mode.frequency_hz(), a.mode.zeta}, a.vtol};
+  shaping::ShaperSpec spec;
+  spec.mode = {a.mode.frequency_hz(), a.mode.zeta};
+  spec.vtol = a.vtol;
+  spec.peak = a.peak;
+  spec.humps = a.humps;
   const shaping::Shaper s = value_or_fail(shaping::design(family, spec));
   if (a.json) {
     print_json(io::shaper_to_json(s));
@@ -48,6 +54,7 @@ void run_design(const DesignArgs& a) {
   std::cout << shaping::to_string(s.family) << " shaper for " << format_number(spec.mode.frequency_hz)
             << " Hz, zeta " << format_number(spec.mode.zeta);
   if (shaping::uses_vtol(family)) std::cout << ", V " << format_number(spec.vtol);
+  if (shaping::uses_peak(family)) std::cout << ", P " << format_number(spec.peak);
   std::cout << " (" << shaping::to_string(s.method) << ")\n";
   std::cout << "  time_s        amplitude\n";
   for (const auto& i : s.sequence.impulses())
@@ -144,11 +151,19 @@ void add_shaper_commands(CLI::App& app) {
 
   auto d = std::make_shared<DesignArgs>();
   auto* design = shaper->add_subcommand("design", "design a shaper of a family for one mode");
-  design->add_option("family", d->family, "zv, zvd, zvdd, zvddd, mzv, ei, ei2, ei3")->required();
+  design->add_option("family", d->family,
+                     "zv, zvd, zvdd, zvddd, mzv (positive, closed form); ei, ei2, ei3 (extra-insensitive; "
+                     "ei --humps Q for any Q); negzv, negzvd, negei (negative, --peak P); umzv (unity "
+                     "magnitude [1, -1, 1])")
+      ->required();
   d->mode.add_to(*design);
   design->add_option("--vtol", d->vtol, "vibration limit of the EI families (fraction, 0 < V < 1)")
       ->capture_default_str();
-  design->add_flag("--json", d->json, "print a quell.shaper/1 JSON document");
+  design->add_option("--peak", d->peak,
+                     "peak partial sum P of the negative families (report Eq. 2; negzv needs P >= 0.5)")
+      ->capture_default_str();
+  design->add_option("--humps", d->humps, "number of humps Q of the ei family (1..12)");
+  design->add_flag("--json", d->json, "print a quell.shaper/1 JSON document (with constraint checks)");
   design->callback([d] { run_design(*d); });
 
   auto a = std::make_shared<AnalyzeArgs>();

@@ -69,7 +69,10 @@ Expected<StudyResult> run_study_case(const StudyCase& c) {
       continue;
     }
     const auto& mode = (c.target == ShaperTarget::kLowMode ? stage.axes[0] : stage.axes[a]).modes[0];
-    auto s = shaping::design(*c.shaper, {{mode.frequency_hz, mode.zeta}, c.vtol});
+    shaping::ShaperSpec spec;
+    spec.mode = {mode.frequency_hz, mode.zeta};
+    spec.vtol = c.vtol;
+    auto s = shaping::design(*c.shaper, spec);
     if (!s) return no_solution("axis " + std::to_string(a) + ": " + s.error().reason);
     shapers.push_back(s->sequence);
     r.shaper_method = std::string(shaping::to_string(s->method));

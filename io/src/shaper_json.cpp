@@ -26,6 +26,12 @@ nlohmann::ordered_json shaper_to_json(const shaping::Shaper& shaper) {
   doc["modes"] = nlohmann::ordered_json::array(
       {{{"frequency_hz", shaper.spec.mode.frequency_hz}, {"zeta", shaper.spec.mode.zeta}}});
   if (shaping::uses_vtol(shaper.family)) doc["vtol"] = shaper.spec.vtol;
+  if (shaping::uses_peak(shaper.family)) doc["peak"] = shaper.spec.peak;
+  if (shaper.spec.humps) doc["humps"] = *shaper.spec.humps;
+  nlohmann::ordered_json checks = nlohmann::ordered_json::array();
+  for (const auto& c : shaper.checks)
+    checks.push_back({{"name", c.name}, {"value", c.value}, {"target", c.target}, {"residual", c.residual}});
+  doc["constraints"] = checks;
   return doc;
 }
 

@@ -37,6 +37,25 @@ double residual_vibration(const ImpulseSequence& seq, double frequency_hz, doubl
   return unnormalised_residual(seq, rad_per_s(frequency_hz), zeta) / std::abs(seq.gain());
 }
 
+double residual_slope(const ImpulseSequence& seq, double frequency_hz, double zeta) {
+  validate_mode("shaping::residual_slope", frequency_hz, zeta);
+  const double w = rad_per_s(frequency_hz);
+  const double q = std::sqrt(1.0 - zeta * zeta);
+  const double tn = seq.last_time_s();
+  double c = 0, s = 0, dc = 0, ds = 0;
+  for (const Impulse& imp : seq.impulses()) {
+    const double e = imp.amplitude * std::exp(-zeta * w * (tn - imp.time_s));
+    const double cs = std::cos(w * q * imp.time_s), sn = std::sin(w * q * imp.time_s);
+    c += e * cs;
+    s += e * sn;
+    dc += e * (-zeta * (tn - imp.time_s) * cs - q * imp.time_s * sn);
+    ds += e * (-zeta * (tn - imp.time_s) * sn + q * imp.time_s * cs);
+  }
+  const double mag = std::hypot(c, s);
+  if (mag == 0.0) return 0.0;
+  return w * (c * dc + s * ds) / (mag * std::abs(seq.gain()));
+}
+
 void residual_vibration(const ImpulseSequence& seq, const double* frequency_hz, std::size_t count,
                         double zeta, double* residual_out) {
   require_damping("shaping::residual_vibration", "zeta", zeta);

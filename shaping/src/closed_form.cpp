@@ -115,4 +115,44 @@ ImpulseSequence ei3_undamped(double frequency_hz, double vtol) {
   return make({a1, a2, a3, a2, a1}, {0.0, 0.5 * t, t, 1.5 * t, 2 * t});
 }
 
+ImpulseSequence ei_multi_hump_undamped(double frequency_hz, double vtol, int humps) {
+  constexpr const char* kWhere = "shaping::ei_multi_hump_undamped";
+  validate(kWhere, frequency_hz, 0.0);
+  validate_vtol(kWhere, vtol);
+  if (humps < 1 || humps > 40)
+    fail_input(kWhere, "humps = " + std::to_string(humps) + " must be in [1, 40]");
+  const auto n = static_cast<std::size_t>(humps + 2);
+  const bool odd = humps % 2 == 1;
+  const int degree = odd ? (humps + 1) / 2 : humps + 1;
+  const double x1 = std::cosh(std::acosh(1.0 / vtol) / degree);
+  auto cheb = [degree](double x) {
+    if (std::abs(x) <= 1.0) return std::cos(degree * std::acos(x));
+    const double c = std::cosh(degree * std::acosh(std::abs(x)));
+    return (x < 0 && degree % 2 == 1) ? -c : c;
+  };
+  // R(theta): the real vibration vector about the middle of the sequence, theta = phi / 2.
+  auto vib = [&](double theta) {
+    const double x = odd ? 0.5 * (x1 + 1.0) * std::cos(2 * theta) + 0.5 * (x1 - 1.0)
+                         : x1 * std::cos(theta);
+    return vtol * cheb(x);
+  };
+  // Cosine coefficients in theta by a DFT on a grid fine enough to be exact; impulse k
+  // (time k T/2) carries harmonic |2k - (n - 1)|.
+  const std::size_t grid = 8 * n;
+  std::vector<double> amps(n), times(n);
+  const double t = 1.0 / frequency_hz;
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto h = static_cast<std::size_t>(std::abs(2 * static_cast<long>(k) - static_cast<long>(n - 1)));
+    double c = 0.0;
+    for (std::size_t j = 0; j < grid; ++j) {
+      const double th = kTwoPi * static_cast<double>(j) / static_cast<double>(grid);
+      c += vib(th) * std::cos(static_cast<double>(h) * th);
+    }
+    c /= static_cast<double>(grid);
+    amps[k] = c;  // R = sum A_k exp(i h_k theta): pairs +-h give 2 A cos(h theta), and c_h = A
+    times[k] = 0.5 * t * static_cast<double>(k);
+  }
+  return make(amps, times);
+}
+
 }  // namespace quell::shaping

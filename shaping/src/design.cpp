@@ -1,10 +1,13 @@
 #include "quell/shaping/design.hpp"
 
 #include <array>
+#include <cmath>
 
 #include "quell/core/validate.hpp"
+#include "quell/shaping/analysis.hpp"
 #include "quell/shaping/closed_form.hpp"
 #include "quell/shaping/hump_ei.hpp"
+#include "quell/shaping/negative.hpp"
 
 namespace quell::shaping {
 
@@ -13,14 +16,74 @@ struct Named {
   Family family;
   std::string_view name;
 };
-constexpr std::array<Named, 8> kNames{{{Family::kZv, "zv"},
-                                       {Family::kZvd, "zvd"},
-                                       {Family::kZvdd, "zvdd"},
-                                       {Family::kZvddd, "zvddd"},
-                                       {Family::kMzv, "mzv"},
-                                       {Family::kEi, "ei"},
-                                       {Family::kEi2, "ei2"},
-                                       {Family::kEi3, "ei3"}}};
+constexpr std::array<Named, 12> kNames{{{Family::kZv, "zv"},
+                                        {Family::kZvd, "zvd"},
+                                        {Family::kZvdd, "zvdd"},
+                                        {Family::kZvddd, "zvddd"},
+                                        {Family::kMzv, "mzv"},
+                                        {Family::kEi, "ei"},
+                                        {Family::kEi2, "ei2"},
+                                        {Family::kEi3, "ei3"},
+                                        {Family::kNegZv, "negzv"},
+                                        {Family::kNegZvd, "negzvd"},
+                                        {Family::kNegEi, "negei"},
+                                        {Family::kUmZv, "umzv"}}};
+
+// The magnitude of the k-th frequency derivative of the vibration vector, normalised by the
+// sequence's total absolute amplitude and length: zero for ZVD-type constraints.
+double vector_derivative(const ImpulseSequence& s, double f, double zeta, int k) {
+  const double w = 2 * 3.141592653589793 * f, q = std::sqrt(1 - zeta * zeta);
+  const double tn = s.last_time_s();
+  double c = 0, sn = 0, norm = 0;
+  for (const Impulse& i : s.impulses()) {
+    const double x = i.amplitude * std::pow(i.time_s / tn, k) * std::exp(-zeta * w * (tn - i.time_s));
+    c += x * std::cos(w * q * i.time_s);
+    sn += x * std::sin(w * q * i.time_s);
+    norm += std::abs(i.amplitude);
+  }
+  return std::hypot(c, sn) / norm;
+}
+
+void add(std::vector<ConstraintCheck>& out, std::string name, double value, double target, bool limit = false) {
+  const double r = limit ? std::max(0.0, value - target) : std::abs(value - target);
+  out.push_back({std::move(name), value, target, r});
+}
+
+std::vector<ConstraintCheck> checks_for(const Shaper& s, int humps) {
+  std::vector<ConstraintCheck> out;
+  const double f = s.spec.mode.frequency_hz, z = s.spec.mode.zeta;
+  const ImpulseSequence& q = s.sequence;
+  add(out, "unity gain", q.gain(), 1.0);
+  add(out, "first impulse at t = 0", q[0].time_s, 0.0);
+  switch (s.family) {
+    case Family::kZv: case Family::kZvd: case Family::kZvdd: case Family::kZvddd: case Family::kMzv:
+    case Family::kNegZv: case Family::kNegZvd: case Family::kUmZv: {
+      add(out, "residual at the mode", residual_vibration(q, f, z), 0.0);
+      const int d = s.family == Family::kZvd || s.family == Family::kNegZvd ? 1
+                    : s.family == Family::kZvdd ? 2 : s.family == Family::kZvddd ? 3 : 0;
+      for (int k = 1; k <= d; ++k)
+        add(out, "derivative " + std::to_string(k) + " of the vibration vector at the mode",
+            vector_derivative(q, f, z, k), 0.0);
+      break;
+    }
+    case Family::kEi: case Family::kEi2: case Family::kEi3: case Family::kNegEi: {
+      if (humps % 2 == 1) {
+        add(out, "residual at the mode = V", residual_vibration(q, f, z), s.spec.vtol);
+        add(out, "slope f dV/df at the mode", residual_slope(q, f, z), 0.0);
+      } else {
+        add(out, "residual at the mode", residual_vibration(q, f, z), 0.0);
+      }
+      break;
+    }
+  }
+  if (uses_peak(s.family) || s.family == Family::kUmZv) {
+    double partial = 0, worst = -1e300;
+    for (const Impulse& i : q.impulses()) worst = std::max(worst, partial += i.amplitude);
+    add(out, "largest partial sum <= P", worst, s.family == Family::kUmZv ? 1.0 : s.spec.peak, true);
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string_view to_string(Family family) {
@@ -50,11 +113,16 @@ const std::vector<Family>& all_families() {
 }
 
 bool uses_vtol(Family family) {
-  return family == Family::kEi || family == Family::kEi2 || family == Family::kEi3;
+  return family == Family::kEi || family == Family::kEi2 || family == Family::kEi3 ||
+         family == Family::kNegEi;
+}
+
+bool uses_peak(Family family) {
+  return family == Family::kNegZv || family == Family::kNegZvd || family == Family::kNegEi;
 }
 
 std::string_view to_string(Method method) {
-  return method == Method::kClosedForm ? "closed_form" : "solver";
+  return method == Method::kClosedForm ? "closed-form" : "solver";
 }
 
 Expected<Shaper> design(Family family, const ShaperSpec& spec) {
@@ -64,6 +132,18 @@ Expected<Shaper> design(Family family, const ShaperSpec& spec) {
   require_positive(kWhere, "frequency_hz", f, "Hz");
   require_damping(kWhere, "zeta", z);
   if (uses_vtol(family)) require_in_range(kWhere, "vtol", spec.vtol, 0.0, false, 1.0, false);
+  if (uses_peak(family)) require_positive(kWhere, "peak", spec.peak);
+  int humps = family == Family::kEi2 ? 2 : family == Family::kEi3 ? 3 : family == Family::kNegEi ? 1 : 1;
+  if (spec.humps) {
+    if (family == Family::kEi) {
+      humps = *spec.humps;
+      if (humps < 1 || humps > kMaxHumps)
+        fail_input(kWhere, "humps = " + std::to_string(humps) + " must be in [1, " + std::to_string(kMaxHumps) + "]");
+    } else if ((family != Family::kEi2 && family != Family::kEi3) || *spec.humps != humps) {
+      fail_input(kWhere, "humps = " + std::to_string(*spec.humps) + " applies to family ei only (" +
+                             std::string(to_string(family)) + " has a fixed shape)");
+    }
+  }
   Shaper out;
   out.family = family;
   out.spec = spec;
@@ -76,11 +156,11 @@ Expected<Shaper> design(Family family, const ShaperSpec& spec) {
     case Family::kEi:
     case Family::kEi2:
     case Family::kEi3: {
-      const int humps = family == Family::kEi ? 1 : family == Family::kEi2 ? 2 : 3;
       if (z == 0.0) {
         out.sequence = humps == 1   ? ei_undamped(f, spec.vtol)
                        : humps == 2 ? ei2_undamped(f, spec.vtol)
-                                    : ei3_undamped(f, spec.vtol);
+                       : humps == 3 ? ei3_undamped(f, spec.vtol)
+                                    : ei_multi_hump_undamped(f, spec.vtol, humps);
       } else {
         auto solved = solve_hump_ei(humps, f, z, spec.vtol);
         if (!solved) return no_solution(std::string(to_string(family)) + ": " + solved.error().reason);
@@ -89,7 +169,37 @@ Expected<Shaper> design(Family family, const ShaperSpec& spec) {
       }
       break;
     }
+    case Family::kNegZv:
+    case Family::kNegZvd:
+    case Family::kNegEi: {
+      const NegativeKind kind = family == Family::kNegZv    ? NegativeKind::kZv
+                                : family == Family::kNegZvd ? NegativeKind::kZvd
+                                                            : NegativeKind::kEi;
+      if (kind == NegativeKind::kZv && spec.peak < 0.5)
+        fail_input(kWhere, "peak = " + format_number(spec.peak) + " must be >= 0.5 for negzv");
+      if (kind == NegativeKind::kZv && z == 0.0) {
+        out.sequence = negative_zv_undamped(f, spec.peak);
+        break;
+      }
+      auto solved = solve_negative(kind, f, z, spec.peak, spec.vtol);
+      if (!solved) return no_solution(std::string(to_string(family)) + ": " + solved.error().reason);
+      out.sequence = solved->sequence;
+      out.method = Method::kSolved;
+      break;
+    }
+    case Family::kUmZv: {
+      auto solved = solve_umzv(f, z);
+      if (!solved) return no_solution("umzv: " + solved.error().reason);
+      out.sequence = solved->sequence;
+      out.method = z == 0.0 ? Method::kClosedForm : Method::kSolved;
+      break;
+    }
   }
+  out.checks = checks_for(out, humps);
+  for (const ConstraintCheck& c : out.checks)
+    if (!(c.residual <= 1e-9))
+      return no_solution(std::string(to_string(family)) + ": constraint '" + c.name + "' misses by " +
+                         format_number(c.residual));
   return out;
 }
 

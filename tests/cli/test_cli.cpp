@@ -65,7 +65,7 @@ TEST(Cli, ShaperDesignJsonContract) {
   const json d = json::parse(r.out);
   EXPECT_EQ(d["schema"], "quell.shaper/1");
   EXPECT_EQ(d["family"], "zvd");
-  EXPECT_EQ(d["method"], "closed_form");
+  EXPECT_EQ(d["method"], "closed-form");
   EXPECT_DOUBLE_EQ(d["modes"][0]["frequency_hz"].get<double>(), 2.0);
   EXPECT_DOUBLE_EQ(d["modes"][0]["zeta"].get<double>(), 0.05);
   ASSERT_EQ(d["impulses"].size(), 3u);
@@ -86,14 +86,20 @@ TEST(Cli, DampedFrequencyIsConvertedExplicitly) {
 }
 
 TEST(Cli, EveryFamilyDesignsAndEiSaysSolverWhenDamped) {
-  for (const char* f : {"zv", "zvd", "zvdd", "zvddd", "mzv", "ei", "ei2", "ei3"}) {
+  for (const char* f : {"zv", "zvd", "zvdd", "zvddd", "mzv", "ei", "ei2", "ei3", "negzv", "negzvd", "negei", "umzv"}) {
     const CliRun r = quell(std::string("shaper design ") + f + " --freq 1.5 --zeta 0.05 --json");
     ASSERT_EQ(r.code, 0) << f << ": " << r.err;
     const json d = json::parse(r.out);
     EXPECT_EQ(d["family"], f);
-    const bool ei = std::string(f).rfind("ei", 0) == 0;
-    EXPECT_EQ(d["method"], ei ? "solver" : "closed_form") << f;
+    const std::string fam = f;
+    const bool ei = fam.find("ei") != std::string::npos;
+    const bool solved = ei || fam.rfind("neg", 0) == 0 || fam == "umzv";
+    EXPECT_EQ(d["method"], solved ? "solver" : "closed-form") << f;
     EXPECT_EQ(d.contains("vtol"), ei) << f;
+    EXPECT_EQ(d.contains("peak"), fam.rfind("neg", 0) == 0) << f;
+    ASSERT_TRUE(d["constraints"].is_array()) << f;
+    EXPECT_GE(d["constraints"].size(), 3u) << f;
+    for (const auto& c : d["constraints"]) EXPECT_LE(c["residual"].get<double>(), 1e-9) << f << " " << c["name"];
   }
 }
 
@@ -142,6 +148,20 @@ TEST(Cli, BadInputExitsTwoAndNamesTheParameter) {
   EXPECT_EQ(quell("shaper design zv").code, 2);  // no frequency
   EXPECT_EQ(quell("profile scurve --distance 1 --vmax 1 --amax 1").code, 2);  // no jerk
   EXPECT_EQ(quell("no-such-command").code, 2);
+}
+
+TEST(Cli, NegativeAndMultiHumpOptions) {
+  const CliRun neg = quell("shaper design negzv --freq 1 --peak 1 --json");
+  ASSERT_EQ(neg.code, 0) << neg.err;
+  const json d = json::parse(neg.out);
+  EXPECT_EQ(d["method"], "closed-form");  // undamped negative ZV: Eq. 6
+  EXPECT_NEAR(d["duration_s"].get<double>(), 0.29, 0.005);
+  EXPECT_DOUBLE_EQ(d["impulses"][1]["amplitude"].get<double>(), -2.0);
+  const CliRun q5 = quell("shaper design ei --humps 5 --freq 1 --zeta 0.05 --json");
+  ASSERT_EQ(q5.code, 0) << q5.err;
+  EXPECT_EQ(json::parse(q5.out)["impulses"].size(), 7u);
+  EXPECT_EQ(quell("shaper design negzv --freq 1 --peak 0.2").code, 2);
+  EXPECT_EQ(quell("shaper design zvd --freq 1 --humps 2").code, 2);
 }
 
 TEST(Cli, NoSolutionExitsOne) {

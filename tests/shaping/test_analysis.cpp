@@ -109,3 +109,17 @@ TEST(SensitivityCurve, EndpointsAndValidation) {
   EXPECT_THROW(sensitivity_curve(zvd(1.0, 0.0), 0.0, 1.5, 0.5, 10), std::invalid_argument);
   EXPECT_THROW(sensitivity_curve(zvd(1.0, 0.0), 0.0, 0.5, 1.5, 1), std::invalid_argument);
 }
+
+TEST(ResidualSlope, MatchesCentralDifferences) {
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> t(0.0, 1.5), a(0.1, 1.0), z(0.0, 0.3), f(0.3, 3.0);
+  for (int c = 0; c < 100; ++c) {
+    SCOPED_TRACE("seed 17 case " + std::to_string(c));
+    ImpulseSequence s({{0.0, a(rng)}, {t(rng), a(rng)}, {t(rng), a(rng)}});
+    const double fz = f(rng), zz = z(rng), h = 1e-5 * fz;
+    const double fd = (residual_vibration(s, fz + h, zz) - residual_vibration(s, fz - h, zz)) / (2 * h) * fz;
+    EXPECT_NEAR(residual_slope(s, fz, zz), fd, 1e-6);
+  }
+  // A hump: EI's slope at the modelling frequency is zero.
+  EXPECT_NEAR(residual_slope(ei_undamped(2.0, 0.05), 2.0, 0.0), 0.0, 1e-13);
+}

@@ -68,15 +68,65 @@ TEST(HumpEi, PropertyDampedSolutionsMeetEveryConstraint) {
   }
 }
 
+namespace {
+ShaperSpec spec(double f, double zeta, double vtol) {
+  ShaperSpec s;
+  s.mode = {f, zeta};
+  s.vtol = vtol;
+  return s;
+}
+}  // namespace
+
 TEST(Design, SaysWhetherClosedFormOrSolver) {
-  auto a = design(Family::kEi2, {{1.0, 0.0}, 0.05});
+  auto a = design(Family::kEi2, spec(1.0, 0.0, 0.05));
   ASSERT_TRUE(a);
   EXPECT_EQ(a->method, Method::kClosedForm);
-  auto b = design(Family::kEi3, {{1.0, 0.1}, 0.05});
+  auto b = design(Family::kEi3, spec(1.0, 0.1, 0.05));
   ASSERT_TRUE(b) << b.error().reason;
   EXPECT_EQ(b->method, Method::kSolved);
   EXPECT_EQ(parse_family("zvddd"), Family::kZvddd);
   EXPECT_THROW(parse_family("zz"), std::invalid_argument);
-  EXPECT_THROW((void)solve_hump_ei(4, 1.0, 0.0, 0.05), std::invalid_argument);
-  EXPECT_THROW((void)design(Family::kEi, {{1.0, 0.0}, 0.0}), std::invalid_argument);
+  EXPECT_THROW((void)solve_hump_ei(kMaxHumps + 1, 1.0, 0.0, 0.05), std::invalid_argument);
+  EXPECT_THROW((void)design(Family::kEi, spec(1.0, 0.0, 0.0)), std::invalid_argument);
+  ShaperSpec bad = spec(1.0, 0.0, 0.05);
+  bad.humps = 2;
+  EXPECT_THROW((void)design(Family::kZvd, bad), std::invalid_argument);  // humps is for ei only
+  for (const ConstraintCheck& c : b->checks) EXPECT_LE(c.residual, 1e-9) << c.name;
+  EXPECT_GE(b->checks.size(), 3u);
+}
+
+TEST(MultiHumpEi, EquirippleClosedFormMatchesTheOneToThreeHumpForms) {
+  for (double v : {0.03, 0.05, 0.12}) {
+    for (int q = 1; q <= 3; ++q) {
+      const ImpulseSequence a = ei_multi_hump_undamped(1.0, v, q);
+      const ImpulseSequence b = q == 1 ? ei_undamped(1.0, v) : q == 2 ? ei2_undamped(1.0, v) : ei3_undamped(1.0, v);
+      ASSERT_EQ(a.size(), b.size());
+      for (std::size_t i = 0; i < a.size(); ++i) EXPECT_NEAR(a[i].amplitude, b[i].amplitude, 1e-12) << "Q " << q;
+    }
+  }
+}
+
+TEST(MultiHumpEi, AnyNumberOfHumpsUndampedAndDamped) {
+  // Q humps, all of height V, insensitivity growing with Q; the damped ones solved.
+  double last = 0.0;
+  for (int q = 1; q <= 8; ++q) {
+    SCOPED_TRACE("Q " + std::to_string(q));
+    const ImpulseSequence s = ei_multi_hump_undamped(2.0, 0.05, q);
+    EXPECT_EQ(s.size(), static_cast<std::size_t>(q + 2));
+    EXPECT_NEAR(s.duration_s(), 0.5 * (q + 1) / 2.0, 1e-12);
+    auto band = insensitivity(s, 2.0, 0.0, 0.05);
+    ASSERT_TRUE(band);
+    EXPECT_GT(band->width, last);
+    last = band->width;
+    double peak = 0;
+    for (int k = 0; k <= 4000; ++k)
+      peak = std::max(peak, residual_vibration(s, 2.0 * (band->low + (band->high - band->low) * k / 4000.0), 0.0));
+    EXPECT_NEAR(peak, 0.05, 2e-9);
+    ShaperSpec sp = spec(2.0, 0.08, 0.05);
+    sp.humps = q;
+    auto d = design(Family::kEi, sp);
+    ASSERT_TRUE(d) << d.error().reason;
+    EXPECT_EQ(d->method, Method::kSolved);
+    EXPECT_EQ(d->sequence.size(), static_cast<std::size_t>(q + 2));
+  }
 }

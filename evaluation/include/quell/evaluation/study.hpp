@@ -58,7 +58,7 @@ struct StudyResult {
   StudyCase study;
   geometry::Path desired;
   std::vector<shaping::ImpulseSequence> shapers;  ///< per axis, as applied (after alignment)
-  std::string shaper_method;                       ///< "none", "closed_form" or "solver"
+  std::string shaper_method;                       ///< "none", "closed-form" or "solver"
   Trajectory unshaped_command;
   Trajectory command;   ///< shaped (equals unshaped_command when unshaped)
   Trajectory response;  ///< simulated stage position

@@ -24,6 +24,11 @@ double residual_vibration(const ImpulseSequence& seq, double frequency_hz, doubl
 void residual_vibration(const ImpulseSequence& seq, const double* frequency_hz, std::size_t count,
                         double zeta, double* residual_out);
 
+/// Slope of the residual vibration with frequency, f dV/df (dimensionless), computed
+/// analytically; zero at a hump of the sensitivity curve. Same validation as above.
+/// At an exact zero of V the slope is not defined and 0 is returned.
+double residual_slope(const ImpulseSequence& seq, double frequency_hz, double zeta);
+
 struct SensitivityPoint {
   double frequency_hz = 0.0;
   double residual = 0.0;  ///< fraction of the unshaped vibration

@@ -40,5 +40,11 @@ ImpulseSequence ei2_fit_v5(double frequency_hz, double zeta);
 /// A1 = A5 = (1 + 3V + 2 sqrt(2V(V+1)))/16, A2 = A4 = (1-V)/4, A3 = 1 - 2(A1 + A2).
 /// Derived in docs/shapers.md from the vibration written as a quadratic in cos(w T/2).
 ImpulseSequence ei3_undamped(double frequency_hz, double vtol);
+/// Undamped Q-hump EI for any Q >= 1: Q + 2 impulses T/2 apart whose vibration is the
+/// equiripple (Dolph-Chebyshev) polynomial V T_d(x): with theta = pi f / (2 f_n),
+/// x = a cos(2 theta) + b (Q odd, d = (Q+1)/2) or x = x1 cos(theta) (Q even, d = Q+1), scaled so
+/// that the gain is 1 at f = 0 and every hump has height exactly V. Equals ei_undamped,
+/// ei2_undamped and ei3_undamped for Q = 1, 2, 3 (tested). Throws for humps outside [1, 40].
+ImpulseSequence ei_multi_hump_undamped(double frequency_hz, double vtol, int humps);
 
 }  // namespace quell::shaping

@@ -11,9 +11,14 @@
 
 namespace quell::shaping {
 
-enum class Family { kZv, kZvd, kZvdd, kZvddd, kMzv, kEi, kEi2, kEi3 };
+enum class Family {
+  kZv, kZvd, kZvdd, kZvddd, kMzv,  // positive, closed form
+  kEi, kEi2, kEi3,                 // extra-insensitive (kEi with spec.humps = Q for any Q)
+  kNegZv, kNegZvd, kNegEi,         // negative, peak partial sum spec.peak
+  kUmZv,                           // unity magnitude [1, -1, 1]
+};
 
-/// Lower-case name as used by the CLI ("zv", "zvd", ..., "ei2", "ei3").
+/// Lower-case name as used by the CLI ("zv", ..., "ei3", "negzv", "negzvd", "negei", "umzv").
 std::string_view to_string(Family family);
 /// Parses a family name; throws std::invalid_argument naming the value and the allowed names.
 Family parse_family(std::string_view name);
@@ -21,12 +26,15 @@ Family parse_family(std::string_view name);
 const std::vector<Family>& all_families();
 /// Whether the family takes a vibration limit (the EI families).
 bool uses_vtol(Family family);
+/// Whether the family takes a peak partial sum (the negative families).
+bool uses_peak(Family family);
 
 /// How the returned sequence was obtained.
 enum class Method {
   kClosedForm,  ///< exact formula
   kSolved,      ///< constraint solver (verified against every constraint)
 };
+/// "closed-form" or "solver".
 std::string_view to_string(Method method);
 
 /// A mode of vibration: undamped natural frequency in Hz and damping ratio.
@@ -39,6 +47,18 @@ struct ShaperSpec {
   Mode mode;
   /// Vibration limit at the humps (fraction) for the EI families; ignored by the others.
   double vtol = 0.05;
+  /// Peak partial sum P for the negative families (report Eq. 2); ignored by the others.
+  double peak = 1.0;
+  /// Number of humps Q for kEi (1 when empty); kEi2 / kEi3 accept only 2 / 3.
+  std::optional<int> humps;
+};
+
+/// One constraint the shaper promises, re-evaluated on the returned sequence.
+struct ConstraintCheck {
+  std::string name;      ///< e.g. "residual at 1 (ratio)", "unity gain", "partial sums <= P"
+  double value = 0.0;    ///< what the sequence gives
+  double target = 0.0;   ///< what the constraint asks
+  double residual = 0.0; ///< |value - target| for equalities, max(0, value - target) for limits
 };
 
 struct Shaper {
@@ -46,11 +66,13 @@ struct Shaper {
   ShaperSpec spec;
   ImpulseSequence sequence;
   Method method = Method::kClosedForm;
+  std::vector<ConstraintCheck> checks;
 };
 
 /// Designs a shaper. Throws std::invalid_argument for bad input (frequency_hz finite and
-/// > 0, 0 <= zeta < 1, 0 < vtol < 1); returns no solution when a solver-designed family has
-/// no verified solution for these parameters.
+/// > 0, 0 <= zeta < 1, 0 < vtol < 1, peak finite and > 0 (>= 0.5 for negzv), humps in
+/// [1, 12]); returns no solution when a solver-designed family has no verified solution.
+/// Every returned shaper carries its constraint checks, all with residual <= 1e-9.
 Expected<Shaper> design(Family family, const ShaperSpec& spec);
 
 }  // namespace quell::shaping

@@ -8,7 +8,8 @@
 ///           frequencies on each side;
 /// zeros and humps alternating away from the modelling frequency; unity gain; t_1 = 0.
 /// With the unknown zero and hump frequencies this is a square system (4Q + 3 equations),
-/// solved by damped Newton from the undamped closed form with continuation in zeta.
+/// solved by damped Newton (square_solver.hpp) from the undamped equiripple closed form
+/// (ei_multi_hump_undamped) with continuation in zeta.
 /// This is the first piece of the design engine; the general engine (issue 3) replaces it.
 /// Measured domain (largest zeta with a solution): V = 0.05: Q=1 0.54, Q=2 0.44, Q=3 0.27;
 /// V = 0.1: Q=1 0.59, Q=2 0.29, Q=3 0.20. Beyond it the outermost upper zero runs off to
@@ -29,7 +30,10 @@ struct HumpEiSolution {
   int newton_iterations = 0;          ///< summed over the continuation steps
 };
 
-/// Solves the Q-hump EI for humps in {1, 2, 3}, frequency_hz > 0, 0 <= zeta < 1,
+/// Largest number of humps accepted.
+inline constexpr int kMaxHumps = 12;
+
+/// Solves the Q-hump EI for humps in [1, kMaxHumps], frequency_hz > 0, 0 <= zeta < 1,
 /// 0 < vtol < 1 (throws std::invalid_argument otherwise). Returns no solution when Newton
 /// does not converge or the result breaks a constraint (ordering, positive amplitudes,
 /// residual <= vtol between the outer zeros); it never returns an unchecked shaper.

@@ -1,0 +1,55 @@
+#pragma once
+/// Negative and unity-magnitude shapers (report "Negative Input Shapers", Eqs. 1-9, Tables 1-4).
+///
+/// Time-optimal negative shapers with peak partial sum P have fixed amplitudes:
+///   ZV: [P, -2P, P+1];  ZVD and EI: [P, -2P, 2P, -2P, P+1]
+/// so only the times are unknown and the constraints form a square system (square_solver.hpp):
+///   ZV: zero vibration at the mode (2 equations, t2 and t3);
+///   ZVD: zero vibration and zero frequency derivative at the mode (4 equations, t2..t5);
+///   EI (NEGEI.gms): vibration V with zero slope at the mode and zeros at one lower and one
+///   higher frequency (6 equations; t2..t5 and the two zero frequencies).
+/// Unity-magnitude ZV (UMZV, amplitudes [1, -1, 1]) is the P -> 1/2 relative of negative ZV.
+/// Warm starts: Eq. 6 (undamped ZV, exact), Tables 1-4 (P = 1, 2, 3) and the power-law guesses
+/// of NEGEI.gms for other P; continuation in zeta when a direct start fails.
+
+#include <optional>
+#include <vector>
+
+#include "quell/core/expected.hpp"
+#include "quell/shaping/impulse_sequence.hpp"
+
+namespace quell::shaping {
+
+enum class NegativeKind { kZv, kZvd, kEi };
+
+/// The fixed amplitudes for peak P.
+std::vector<double> negative_amplitudes(NegativeKind kind, double peak);
+
+/// Undamped negative ZV, Eqs. 3 and 6 (exact): t2 = T/(2 pi) acos((4P^2 - 2P - 1)/(4P^2)),
+/// t3 = T/(2 pi) acos((2P^2 - 2P - 1)/(2P(P+1))). peak >= 0.5 (below it Eq. 6 has no real
+/// solution); throws std::invalid_argument otherwise.
+ImpulseSequence negative_zv_undamped(double frequency_hz, double peak);
+
+/// The report's curve fits (Tables 1-4) for P in {1, 2, 3}; EI for vtol 0.05 (Table 3) or 0.10
+/// (Table 4). Empty when no table covers the request. Times are in damped periods T_d.
+std::optional<ImpulseSequence> negative_table_fit(NegativeKind kind, double frequency_hz,
+                                                  double zeta, double peak, double vtol);
+
+struct NegativeSolution {
+  ImpulseSequence sequence;
+  std::vector<double> zero_ratios;  ///< EI only
+  double max_equation_error = 0.0;
+  int newton_iterations = 0;
+};
+
+/// Solves a negative shaper exactly. peak >= 0.5 for ZV (P >= 1 for ZVD/EI is the report's
+/// range; smaller P is tried and refused if the solver finds no ordered solution).
+/// Verified before returning: ordered times, the vibration constraints to 1e-9, partial sums
+/// <= P. Throws std::invalid_argument for bad input; no solution otherwise.
+Expected<NegativeSolution> solve_negative(NegativeKind kind, double frequency_hz, double zeta,
+                                          double peak, double vtol = 0.05);
+
+/// Unity-magnitude ZV: amplitudes [1, -1, 1], zero vibration at the mode (undamped: 0, T/6, T/3).
+Expected<NegativeSolution> solve_umzv(double frequency_hz, double zeta);
+
+}  // namespace quell::shaping

@@ -1,0 +1,76 @@
+#pragma once
+/// The design engine's square-system solver: shapers whose structure (number of impulses,
+/// which amplitudes are fixed, which zeros and humps the sensitivity curve has) makes the
+/// constraints a square nonlinear system. Solved by damped Newton on the non-dimensional
+/// unknowns (amplitudes, times w_m t, and the unknown zero and hump frequency ratios), with a
+/// central-difference Jacobian, from a warm start; every solution is verified by the caller.
+///
+/// Equations (C + iS = sum A_i exp(-zeta r (tau_n - tau_i)) exp(i r sqrt(1 - zeta^2) tau_i),
+/// r = w / w_m, tau = w_m t):
+///   unity gain (free amplitudes only): sum A_i = 1;
+///   at the modelling frequency: a zero (C = S = 0) with `model_derivatives` zero frequency
+///     derivatives of the vibration vector (sum A_i tau_i^k exp(...) = 0, k = 1..), or a hump
+///     (C^2 + S^2 = V^2 and d(C^2 + S^2)/dr = 0);
+///   at each free zero: C = S = 0; at each free hump: C^2 + S^2 = V^2, d/dr = 0.
+/// Unknowns: free amplitudes, tau_2..tau_n (tau_1 = 0), zero ratios, hump ratios.
+
+#include <cstddef>
+#include <vector>
+
+#include "quell/core/expected.hpp"
+#include "quell/shaping/impulse_sequence.hpp"
+
+namespace quell::shaping {
+
+enum class ModelCondition {
+  kZero,  ///< zero vibration at the modelling frequency (plus model_derivatives derivatives)
+  kHump,  ///< vibration V with zero slope at the modelling frequency
+};
+
+struct SquareProblem {
+  std::size_t impulses = 3;
+  /// Fixed amplitudes (size == impulses), or empty for free amplitudes with unity gain.
+  std::vector<double> fixed_amplitudes;
+  ModelCondition at_model = ModelCondition::kZero;
+  int model_derivatives = 0;  ///< with kZero: 0 (ZV), 1 (ZVD), 2 (ZVDD)
+  double vtol = 0.05;         ///< hump height
+  std::size_t free_zeros = 0;
+  std::size_t free_humps = 0;
+};
+
+/// A point of the unknown space in physical units.
+struct SquareState {
+  std::vector<Impulse> impulses;   ///< time_s and amplitude, t_1 = 0
+  std::vector<double> zero_ratios;  ///< free zero frequencies / modelling frequency
+  std::vector<double> hump_ratios;  ///< free hump frequencies / modelling frequency
+};
+
+struct SquareSolution {
+  SquareState state;
+  double max_equation_error = 0.0;  ///< largest |residual| of the non-dimensional equations
+  int newton_iterations = 0;
+};
+
+/// Number of equations = number of unknowns for a well-posed problem; throws
+/// std::invalid_argument when the counts differ (the message gives both).
+void check_square(const SquareProblem& problem);
+
+/// Newton from `start` for the mode (frequency_hz, zeta). No solution if it does not converge
+/// to 1e-12 (non-dimensional) within the iteration budget.
+Expected<SquareSolution> solve_square(const SquareProblem& problem, double frequency_hz,
+                                      double zeta, const SquareState& start);
+
+/// Newton continuation in damping from a solution at zeta_from to zeta_to (steps halved on
+/// failure, down to 1e-5).
+Expected<SquareSolution> continue_in_zeta(const SquareProblem& problem, double frequency_hz,
+                                          double zeta_from, double zeta_to,
+                                          const SquareState& start);
+
+/// Local extrema of the residual-vibration curve of `seq` (mode frequency_hz, zeta) on each side
+/// of the modelling frequency, nearest first, up to `per_side` each, scanning ratios in
+/// (0, 3) in steps of 1e-4: the zeros and humps a continuation starts from.
+void sensitivity_features(const ImpulseSequence& seq, double frequency_hz, double zeta,
+                          std::size_t per_side, std::vector<double>& lower,
+                          std::vector<double>& upper);
+
+}  // namespace quell::shaping

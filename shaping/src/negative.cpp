@@ -1,0 +1,235 @@
+#include "quell/shaping/negative.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <string>
+
+#include "quell/core/units.hpp"
+#include "quell/core/validate.hpp"
+#include "quell/shaping/analysis.hpp"
+#include "quell/shaping/square_solver.hpp"
+
+namespace quell::shaping {
+
+namespace {
+
+using Fit = std::array<double, 3>;  // c0 + c1 zeta + c2 zeta^2 (times T_d)
+
+// Table 1 (negative ZV): t2, t3 for P = 1, 2, 3.
+constexpr std::array<std::array<Fit, 2>, 3> kTable1{{
+    {{{0.20963, 0.22433, 0.0}, {0.29027, 0.08865, 0.02646}}},
+    {{{0.12929, 0.09393, -0.06204}, {0.20975, 0.02418, -0.07474}}},
+    {{{0.10089, 0.05976, -0.05376}, {0.17420, 0.01145, -0.07317}}},
+}};
+// Table 2 (negative ZVD): t2..t5. P = 1, t5: the text prints "- 0.06008 zeta^2"; the solved
+// shapers follow + 0.06008 to 1e-4 T_d over zeta in [0, 0.25] and the printed sign drifts to
+// 5e-3 T_d at zeta = 0.2, so the minus is taken as an OCR error (tests/shaping/test_negative.cpp).
+constexpr std::array<std::array<Fit, 4>, 3> kTable2{{
+    {{{0.15236, 0.23230, 0.09745}, {0.27750, 0.10237, -0.00612}, {0.63139, 0.33716, -0.07724}, {0.67903, 0.18179, 0.06008}}},
+    {{{0.11700, 0.15424, 0.03449}, {0.26041, 0.11899, -0.05910}, {0.49378, 0.15092, -0.25380}, {0.56273, 0.04255, -0.19898}}},
+    {{{0.10022, 0.11695, 0.00246}, {0.24352, 0.10877, -0.08790}, {0.44109, 0.11059, -0.23127}, {0.51155, 0.02121, -0.20054}}},
+}};
+// Table 3 (negative EI, V = 5%).
+constexpr std::array<std::array<Fit, 4>, 3> kTable3{{
+    {{{0.15687, 0.24004, 0.20367}, {0.28151, 0.10650, 0.09280}, {0.63431, 0.33886, -0.12776}, {0.68414, 0.18236, 0.00839}}},
+    {{{0.11955, 0.16127, 0.05206}, {0.26356, 0.12551, -0.03963}, {0.49804, 0.15508, -0.24101}, {0.56866, 0.04558, -0.18732}}},
+    {{{0.10219, 0.12192, 0.01197}, {0.24639, 0.11404, -0.07655}, {0.44526, 0.11468, -0.22230}, {0.51719, 0.02439, -0.19225}}},
+}};
+// Table 4 (negative EI, V = 10%).
+constexpr std::array<std::array<Fit, 4>, 3> kTable4{{
+    {{{0.16136, 0.24772, 0.31367}, {0.28547, 0.11044, 0.19967}, {0.63719, 0.33687, -0.14612}, {0.68919, 0.17941, -0.01215}}},
+    {{{0.12207, 0.16808, 0.07038}, {0.26661, 0.13190, -0.019712}, {0.50210, 0.15873, -0.22743}, {0.57439, 0.04813, -0.17499}}},
+    {{{0.10412, 0.12667, 0.02201}, {0.24916, 0.11908, -0.06480}, {0.44925, 0.11835, -0.21300}, {0.52261, 0.02720, -0.18377}}},
+}};
+
+double eval(const Fit& c, double z) { return c[0] + c[1] * z + c[2] * z * z; }
+
+void validate(const char* where, double frequency_hz, double zeta, double peak) {
+  require_positive(where, "frequency_hz", frequency_hz, "Hz");
+  require_damping(where, "zeta", zeta);
+  require_positive(where, "peak", peak);
+}
+
+// NEGEI.gms's power-law initial guesses, in damped periods.
+std::vector<double> gams_guess(double zeta, double peak) {
+  auto g = [&](double a, double b, double c, double d, double e) {
+    return (a + b * zeta) * std::exp(-(c + d * zeta + e * zeta * zeta) * std::log(peak));
+  };
+  return {0.0, g(0.15048, 0.26755, 0.37191, 0.34711, 0.075744), g(0.28746, 0.12505, 0.1618, 0.01035, 0.23769),
+          g(0.61213, 0.20742, 0.28491, 0.15455, 0.07634), g(0.70002, 0.08883, 0.24135, 0.10405, 0.17039)};
+}
+
+Expected<NegativeSolution> finish(const SquareProblem& p, const SquareSolution& s, double frequency_hz,
+                                  double zeta, double peak, bool check_peak) {
+  const auto& imps = s.state.impulses;
+  for (std::size_t i = 1; i < imps.size(); ++i)
+    if (!(imps[i].time_s > imps[i - 1].time_s)) return no_solution("solution has impulse times out of order");
+  if (!(imps[0].time_s == 0.0)) return no_solution("solution does not start at t = 0");
+  ImpulseSequence seq(imps);
+  // Independent verification in physical terms.
+  const double v_model = residual_vibration(seq, frequency_hz, zeta);
+  if (p.at_model == ModelCondition::kZero && v_model > 1e-9)
+    return no_solution("solution leaves vibration " + format_number(v_model) + " at the mode");
+  if (p.at_model == ModelCondition::kHump && std::abs(v_model - p.vtol) > 1e-9)
+    return no_solution("solution's vibration at the mode is " + format_number(v_model));
+  for (double r : s.state.zero_ratios) {
+    if (!(r > 0.0)) return no_solution("solution has a zero at a non-positive frequency");
+    if (residual_vibration(seq, r * frequency_hz, zeta) > 1e-9) return no_solution("solution misses a zero");
+  }
+  if (check_peak) {
+    double partial = 0.0;
+    for (const Impulse& i : seq.impulses()) {
+      partial += i.amplitude;
+      if (partial > peak * (1 + 1e-12)) return no_solution("a partial sum exceeds the peak P");
+    }
+  }
+  NegativeSolution out{seq, s.state.zero_ratios, s.max_equation_error, s.newton_iterations};
+  return out;
+}
+
+}  // namespace
+
+std::vector<double> negative_amplitudes(NegativeKind kind, double p) {
+  if (kind == NegativeKind::kZv) return {p, -2 * p, p + 1};
+  return {p, -2 * p, 2 * p, -2 * p, p + 1};
+}
+
+ImpulseSequence negative_zv_undamped(double frequency_hz, double peak) {
+  constexpr const char* kWhere = "shaping::negative_zv_undamped";
+  validate(kWhere, frequency_hz, 0.0, peak);
+  if (peak < 0.5) fail_input(kWhere, "peak = " + format_number(peak) + " must be >= 0.5 (Eq. 6 has no real solution below)");
+  const double t = 1.0 / frequency_hz, p = peak;
+  const double t2 = t / kTwoPi * std::acos((4 * p * p - 2 * p - 1) / (4 * p * p));
+  const double t3 = t / kTwoPi * std::acos((2 * p * p - 2 * p - 1) / (2 * p * (p + 1)));
+  return ImpulseSequence({{0.0, p}, {t2, -2 * p}, {t3, p + 1}});
+}
+
+std::optional<ImpulseSequence> negative_table_fit(NegativeKind kind, double frequency_hz, double zeta,
+                                                  double peak, double vtol) {
+  validate("shaping::negative_table_fit", frequency_hz, zeta, peak);
+  const int pi = static_cast<int>(std::lround(peak));
+  if (std::abs(peak - pi) > 1e-12 || pi < 1 || pi > 3) return std::nullopt;
+  const double td = damped_period_s(frequency_hz, zeta);
+  const auto amps = negative_amplitudes(kind, peak);
+  std::vector<Impulse> imps{{0.0, amps[0]}};
+  auto add = [&](const auto& fits) {
+    for (std::size_t k = 0; k < fits.size(); ++k) imps.push_back({eval(fits[k], zeta) * td, amps[k + 1]});
+  };
+  const auto row = static_cast<std::size_t>(pi - 1);
+  if (kind == NegativeKind::kZv) add(kTable1[row]);
+  else if (kind == NegativeKind::kZvd) add(kTable2[row]);
+  else if (std::abs(vtol - 0.05) < 1e-12) add(kTable3[row]);
+  else if (std::abs(vtol - 0.10) < 1e-12) add(kTable4[row]);
+  else return std::nullopt;
+  return ImpulseSequence(imps);
+}
+
+Expected<NegativeSolution> solve_negative(NegativeKind kind, double frequency_hz, double zeta, double peak,
+                                          double vtol) {
+  constexpr const char* kWhere = "shaping::solve_negative";
+  validate(kWhere, frequency_hz, zeta, peak);
+  if (kind == NegativeKind::kEi) require_in_range(kWhere, "vtol", vtol, 0.0, false, 1.0, false);
+  if (kind == NegativeKind::kZv && peak < 0.5)
+    fail_input(kWhere, "peak = " + format_number(peak) + " must be >= 0.5 for a negative ZV");
+  SquareProblem p;
+  p.fixed_amplitudes = negative_amplitudes(kind, peak);
+  p.impulses = p.fixed_amplitudes.size();
+  p.at_model = kind == NegativeKind::kEi ? ModelCondition::kHump : ModelCondition::kZero;
+  p.model_derivatives = kind == NegativeKind::kZvd ? 1 : 0;
+  p.vtol = vtol;
+  p.free_zeros = kind == NegativeKind::kEi ? 2 : 0;
+
+  // Starting points, best first: the table fit at this zeta, then the power-law guess, then
+  // continuation in zeta from the undamped start.
+  const double td = damped_period_s(frequency_hz, zeta);
+  std::vector<SquareState> starts;
+  auto with_zeros = [&](std::vector<Impulse> imps) {
+    SquareState s;
+    s.impulses = std::move(imps);
+    if (kind == NegativeKind::kEi) {
+      const double dw = std::atan(2 * std::sqrt(vtol) / (1 - vtol)) / kPi / (peak * (1 - zeta));
+      s.zero_ratios = {1 - dw, 1 + dw};
+    }
+    return s;
+  };
+  if (auto fit = negative_table_fit(kind, frequency_hz, zeta, peak, vtol)) starts.push_back(with_zeros(fit->impulses()));
+  if (kind == NegativeKind::kZv) {
+    if (zeta == 0.0) starts.push_back(with_zeros(negative_zv_undamped(frequency_hz, peak).impulses()));
+  } else {
+    const auto g = gams_guess(zeta, peak);
+    std::vector<Impulse> imps;
+    for (std::size_t i = 0; i < 5; ++i) imps.push_back({g[i] * td, p.fixed_amplitudes[i]});
+    starts.push_back(with_zeros(imps));
+  }
+  for (const SquareState& s : starts) {
+    auto solved = solve_square(p, frequency_hz, zeta, s);
+    if (solved) {
+      auto done = finish(p, *solved, frequency_hz, zeta, peak, true);
+      if (done) return done;
+    }
+  }
+  // Homotopy from the nearest tabulated shaper (P in {1, 2, 3}, V in {0.05, 0.1}) at this
+  // damping, moving P and V together to the request; steps halved on failure.
+  const double p0 = std::clamp(std::round(peak), 1.0, 3.0);
+  const double v0 = kind == NegativeKind::kEi ? (vtol < 0.075 ? 0.05 : 0.10) : vtol;
+  auto base = negative_table_fit(kind, frequency_hz, zeta, p0, v0);
+  if (!base) return no_solution("no tabulated shaper to start the continuation from");
+  SquareProblem q = p;
+  auto set_params = [&](double lam) {
+    q.fixed_amplitudes = negative_amplitudes(kind, p0 + lam * (peak - p0));
+    q.vtol = v0 + lam * (vtol - v0);
+  };
+  set_params(0.0);
+  SquareState st;
+  {
+    const double v_save = vtol;
+    SquareState guess;
+    guess.impulses = base->impulses();
+    if (kind == NegativeKind::kEi) {
+      const double dw = std::atan(2 * std::sqrt(v0) / (1 - v0)) / kPi / (p0 * (1 - zeta));
+      guess.zero_ratios = {1 - dw, 1 + dw};
+    }
+    (void)v_save;
+    auto first = solve_square(q, frequency_hz, zeta, guess);
+    if (!first) return no_solution("the tabulated start did not converge: " + first.error().reason);
+    st = first->state;
+  }
+  double lam = 0.0, step = 0.25;
+  int iterations = 0;
+  SquareSolution last;
+  while (lam < 1.0) {
+    const double next = std::min(1.0, lam + step);
+    set_params(next);
+    SquareState guess = st;
+    for (std::size_t i = 0; i < guess.impulses.size(); ++i) guess.impulses[i].amplitude = q.fixed_amplitudes[i];
+    auto r = solve_square(q, frequency_hz, zeta, guess);
+    if (r) {
+      st = r->state;
+      iterations += r->newton_iterations;
+      last = *r;
+      lam = next;
+      step = std::min(0.5, step * 1.5);
+    } else if ((step *= 0.5) < 1e-4) {
+      return no_solution("continuation in P and V stopped at " + format_number(lam) + " of the way: " +
+                         r.error().reason);
+    }
+  }
+  last.newton_iterations = iterations;
+  return finish(q, last, frequency_hz, zeta, peak, true);
+}
+
+Expected<NegativeSolution> solve_umzv(double frequency_hz, double zeta) {
+  validate("shaping::solve_umzv", frequency_hz, zeta, 1.0);
+  SquareProblem p;
+  p.fixed_amplitudes = {1.0, -1.0, 1.0};
+  p.impulses = 3;
+  SquareState s0;
+  const double t = 1.0 / frequency_hz;
+  s0.impulses = {{0.0, 1.0}, {t / 6, -1.0}, {t / 3, 1.0}};
+  auto cont = continue_in_zeta(p, frequency_hz, 0.0, zeta, s0);
+  if (!cont) return no_solution(cont.error().reason);
+  return finish(p, *cont, frequency_hz, zeta, 1.0, true);
+}
+
+}  // namespace quell::shaping

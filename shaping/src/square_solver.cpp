@@ -1,0 +1,259 @@
+#include "quell/shaping/square_solver.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include <Eigen/Dense>
+
+#include "quell/core/units.hpp"
+#include "quell/core/validate.hpp"
+#include "quell/shaping/analysis.hpp"
+
+namespace quell::shaping {
+
+namespace {
+
+struct Layout {
+  const SquareProblem* p = nullptr;
+  std::size_t n = 0;
+  bool free_amps = true;
+  [[nodiscard]] std::size_t amp_unknowns() const { return free_amps ? n : 0; }
+  [[nodiscard]] std::size_t time_offset() const { return amp_unknowns(); }
+  [[nodiscard]] std::size_t zero_offset() const { return amp_unknowns() + n - 1; }
+  [[nodiscard]] std::size_t hump_offset() const { return zero_offset() + p->free_zeros; }
+  [[nodiscard]] std::size_t unknowns() const { return hump_offset() + p->free_humps; }
+  [[nodiscard]] std::size_t equations() const {
+    std::size_t e = free_amps ? 1 : 0;
+    e += p->at_model == ModelCondition::kZero ? 2 * (1 + static_cast<std::size_t>(p->model_derivatives)) : 2;
+    return e + 2 * p->free_zeros + 2 * p->free_humps;
+  }
+  double amp(const Eigen::VectorXd& z, std::size_t i) const {
+    return free_amps ? z(static_cast<Eigen::Index>(i)) : p->fixed_amplitudes[i];
+  }
+  double tau(const Eigen::VectorXd& z, std::size_t i) const {
+    return i == 0 ? 0.0 : z(static_cast<Eigen::Index>(time_offset() + i - 1));
+  }
+};
+
+struct Sums {
+  double c = 0, s = 0, dc = 0, ds = 0;
+};
+
+// C + iS at ratio r, and its derivative by r.
+Sums sums(const Eigen::VectorXd& z, const Layout& L, double r, double zeta) {
+  const double q = std::sqrt(1.0 - zeta * zeta);
+  const double tau_n = L.tau(z, L.n - 1);
+  Sums out;
+  for (std::size_t i = 0; i < L.n; ++i) {
+    const double a = L.amp(z, i), tau = L.tau(z, i);
+    const double e = std::exp(-zeta * r * (tau_n - tau));
+    const double cs = std::cos(r * q * tau), sn = std::sin(r * q * tau);
+    out.c += a * e * cs;
+    out.s += a * e * sn;
+    out.dc += a * e * (-zeta * (tau_n - tau) * cs - q * tau * sn);
+    out.ds += a * e * (-zeta * (tau_n - tau) * sn + q * tau * cs);
+  }
+  return out;
+}
+
+// sum A_i tau_i^k exp(-zeta (tau_n - tau_i)) exp(i q tau_i) at r = 1: the k-th frequency
+// derivative of the vibration vector, up to a non-zero factor.
+std::pair<double, double> moment(const Eigen::VectorXd& z, const Layout& L, int k, double zeta) {
+  const double q = std::sqrt(1.0 - zeta * zeta);
+  const double tau_n = L.tau(z, L.n - 1);
+  double c = 0, s = 0;
+  for (std::size_t i = 0; i < L.n; ++i) {
+    const double a = L.amp(z, i), tau = L.tau(z, i);
+    const double w = a * std::pow(tau / std::max(tau_n, 1e-300), k) * std::exp(-zeta * (tau_n - tau));
+    c += w * std::cos(q * tau);
+    s += w * std::sin(q * tau);
+  }
+  return {c, s};
+}
+
+Eigen::VectorXd residuals(const Eigen::VectorXd& z, const Layout& L, double zeta) {
+  const SquareProblem& p = *L.p;
+  Eigen::VectorXd f(static_cast<Eigen::Index>(L.equations()));
+  Eigen::Index k = 0;
+  if (L.free_amps) {
+    double sum = 0;
+    for (std::size_t i = 0; i < L.n; ++i) sum += L.amp(z, i);
+    f(k++) = sum - 1.0;
+  }
+  auto hump_at = [&](double r) {
+    const Sums s = sums(z, L, r, zeta);
+    f(k++) = s.c * s.c + s.s * s.s - p.vtol * p.vtol;
+    f(k++) = s.c * s.dc + s.s * s.ds;
+  };
+  auto zero_at = [&](double r) {
+    const Sums s = sums(z, L, r, zeta);
+    f(k++) = s.c;
+    f(k++) = s.s;
+  };
+  if (p.at_model == ModelCondition::kZero) {
+    zero_at(1.0);
+    for (int d = 1; d <= p.model_derivatives; ++d) {
+      const auto [c, s] = moment(z, L, d, zeta);
+      f(k++) = c;
+      f(k++) = s;
+    }
+  } else {
+    hump_at(1.0);
+  }
+  for (std::size_t j = 0; j < p.free_zeros; ++j) zero_at(z(static_cast<Eigen::Index>(L.zero_offset() + j)));
+  for (std::size_t j = 0; j < p.free_humps; ++j) hump_at(z(static_cast<Eigen::Index>(L.hump_offset() + j)));
+  return f;
+}
+
+Layout layout_of(const SquareProblem& p) {
+  Layout L;
+  L.p = &p;
+  L.n = p.impulses;
+  L.free_amps = p.fixed_amplitudes.empty();
+  return L;
+}
+
+Eigen::VectorXd pack(const Layout& L, const SquareState& s, double w_m) {
+  Eigen::VectorXd z(static_cast<Eigen::Index>(L.unknowns()));
+  if (L.free_amps)
+    for (std::size_t i = 0; i < L.n; ++i) z(static_cast<Eigen::Index>(i)) = s.impulses[i].amplitude;
+  for (std::size_t i = 1; i < L.n; ++i)
+    z(static_cast<Eigen::Index>(L.time_offset() + i - 1)) = w_m * s.impulses[i].time_s;
+  for (std::size_t j = 0; j < L.p->free_zeros; ++j) z(static_cast<Eigen::Index>(L.zero_offset() + j)) = s.zero_ratios[j];
+  for (std::size_t j = 0; j < L.p->free_humps; ++j) z(static_cast<Eigen::Index>(L.hump_offset() + j)) = s.hump_ratios[j];
+  return z;
+}
+
+SquareState unpack(const Layout& L, const Eigen::VectorXd& z, double w_m) {
+  SquareState s;
+  for (std::size_t i = 0; i < L.n; ++i) s.impulses.push_back({L.tau(z, i) / w_m, L.amp(z, i)});
+  for (std::size_t j = 0; j < L.p->free_zeros; ++j) s.zero_ratios.push_back(z(static_cast<Eigen::Index>(L.zero_offset() + j)));
+  for (std::size_t j = 0; j < L.p->free_humps; ++j) s.hump_ratios.push_back(z(static_cast<Eigen::Index>(L.hump_offset() + j)));
+  return s;
+}
+
+double newton(Eigen::VectorXd& z, const Layout& L, double zeta, int& iterations) {
+  const auto m = static_cast<Eigen::Index>(L.unknowns());
+  Eigen::VectorXd f = residuals(z, L, zeta);
+  Eigen::MatrixXd jac(m, m);
+  for (int it = 0; it < 60 && f.lpNorm<Eigen::Infinity>() > 1e-14; ++it) {
+    for (Eigen::Index j = 0; j < m; ++j) {
+      const double h = 1e-7 * std::max(1.0, std::abs(z(j)));
+      Eigen::VectorXd zp = z, zm = z;
+      zp(j) += h;
+      zm(j) -= h;
+      jac.col(j) = (residuals(zp, L, zeta) - residuals(zm, L, zeta)) / (2 * h);
+    }
+    const Eigen::VectorXd step = jac.partialPivLu().solve(-f);
+    if (!step.allFinite()) break;
+    double lambda = 1.0;
+    const double norm0 = f.norm();
+    bool improved = false;
+    for (int ls = 0; ls < 30; ++ls, lambda *= 0.5) {
+      Eigen::VectorXd trial = z + lambda * step;
+      Eigen::VectorXd ft = residuals(trial, L, zeta);
+      if (ft.allFinite() && ft.norm() < norm0) {
+        z = trial;
+        f = ft;
+        improved = true;
+        break;
+      }
+    }
+    ++iterations;
+    if (!improved) break;
+  }
+  return f.lpNorm<Eigen::Infinity>();
+}
+
+constexpr double kConverged = 1e-12;
+
+}  // namespace
+
+void check_square(const SquareProblem& p) {
+  constexpr const char* kWhere = "shaping::solve_square";
+  if (p.impulses < 2) fail_input(kWhere, "impulses = " + std::to_string(p.impulses) + " must be >= 2");
+  if (!p.fixed_amplitudes.empty() && p.fixed_amplitudes.size() != p.impulses)
+    fail_input(kWhere, "fixed_amplitudes has " + std::to_string(p.fixed_amplitudes.size()) +
+                           " values for " + std::to_string(p.impulses) + " impulses");
+  if (p.model_derivatives < 0 || p.model_derivatives > 4)
+    fail_input(kWhere, "model_derivatives = " + std::to_string(p.model_derivatives) + " must be in [0, 4]");
+  const Layout L = layout_of(p);
+  if (L.unknowns() != L.equations())
+    fail_input(kWhere, "the problem has " + std::to_string(L.equations()) + " equations for " +
+                           std::to_string(L.unknowns()) + " unknowns; it must be square");
+}
+
+Expected<SquareSolution> solve_square(const SquareProblem& problem, double frequency_hz,
+                                      double zeta, const SquareState& start) {
+  check_square(problem);
+  const Layout L = layout_of(problem);
+  if (start.impulses.size() != L.n || start.zero_ratios.size() != problem.free_zeros ||
+      start.hump_ratios.size() != problem.free_humps)
+    fail_input("shaping::solve_square", "start does not match the problem's unknowns");
+  const double w_m = rad_per_s(frequency_hz);
+  Eigen::VectorXd z = pack(L, start, w_m);
+  SquareSolution sol;
+  sol.max_equation_error = newton(z, L, zeta, sol.newton_iterations);
+  if (!(sol.max_equation_error < kConverged))
+    return no_solution("Newton did not converge (max equation error " +
+                       format_number(sol.max_equation_error) + ")");
+  sol.state = unpack(L, z, w_m);
+  return sol;
+}
+
+Expected<SquareSolution> continue_in_zeta(const SquareProblem& problem, double frequency_hz,
+                                          double zeta_from, double zeta_to,
+                                          const SquareState& start) {
+  check_square(problem);
+  const Layout L = layout_of(problem);
+  const double w_m = rad_per_s(frequency_hz);
+  Eigen::VectorXd z = pack(L, start, w_m);
+  SquareSolution sol;
+  double err = newton(z, L, zeta_from, sol.newton_iterations);
+  double done = zeta_from, step = 0.02;
+  const double dir = zeta_to >= zeta_from ? 1.0 : -1.0;
+  while (err < kConverged && std::abs(zeta_to - done) > 0) {
+    const double next = dir > 0 ? std::min(zeta_to, done + step) : std::max(zeta_to, done - step);
+    Eigen::VectorXd trial = z;
+    const double e = newton(trial, L, next, sol.newton_iterations);
+    if (e < kConverged) {
+      z = trial;
+      done = next;
+      err = e;
+      step = std::min(0.05, step * 1.5);
+    } else if ((step *= 0.5) < 1e-5) {
+      err = e;
+      break;
+    }
+  }
+  if (!(err < kConverged))
+    return no_solution("Newton did not converge beyond zeta = " + format_number(done) +
+                       " (max equation error " + format_number(err) + ")");
+  sol.max_equation_error = err;
+  sol.state = unpack(L, z, w_m);
+  return sol;
+}
+
+void sensitivity_features(const ImpulseSequence& seq, double frequency_hz, double zeta,
+                          std::size_t per_side, std::vector<double>& lower,
+                          std::vector<double>& upper) {
+  constexpr double kStep = 1e-4;
+  auto v = [&](double r) { return residual_vibration(seq, r * frequency_hz, zeta); };
+  auto scan = [&](double dir, std::vector<double>& out) {
+    double r0 = 1.0, v0 = v(r0), r1 = 1.0 + dir * kStep, v1 = v(r1);
+    while (out.size() < per_side && r1 > kStep && r1 < 3.0) {
+      const double r2 = r1 + dir * kStep, v2 = v(r2);
+      if ((v1 < v0 && v1 <= v2) || (v1 > v0 && v1 >= v2)) {
+        const double denom = v0 - 2 * v1 + v2;
+        const double shift = denom != 0.0 ? 0.5 * (v0 - v2) / denom : 0.0;
+        out.push_back(r1 + dir * kStep * shift);
+      }
+      r0 = r1; v0 = v1; r1 = r2; v1 = v2;
+    }
+  };
+  scan(-1.0, lower);
+  scan(+1.0, upper);
+}
+
+}  // namespace quell::shaping
