@@ -24,6 +24,7 @@ struct DesignArgs {
   double vtol = 0.05;
   double peak = 1.0;
   std::optional<int> humps;
+  std::string multi = "convolve";
   bool json = false;
 };
 
@@ -41,18 +42,21 @@ struct AnalyzeArgs {
 
 void run_design(const DesignArgs& a) {
   const shaping::Family family = shaping::parse_family(a.family);
+  const shaping::MultiMode multi = shaping::parse_multi_mode(a.multi);
+  std::vector<shaping::Mode> modes;
+  for (const auto& [f, z] : a.mode.modes()) modes.push_back({f, z});
   shaping::ShaperSpec spec;
-  spec.mode = {a.mode.frequency_hz(), a.mode.zeta};
+  spec.mode = modes.front();
   spec.vtol = a.vtol;
   spec.peak = a.peak;
   spec.humps = a.humps;
-  const shaping::Shaper s = value_or_fail(shaping::design(family, spec));
+  const shaping::Shaper s = value_or_fail(shaping::design(family, modes, multi, spec));
   if (a.json) {
     print_json(io::shaper_to_json(s));
     return;
   }
-  std::cout << shaping::to_string(s.family) << " shaper for " << format_number(spec.mode.frequency_hz)
-            << " Hz, zeta " << format_number(spec.mode.zeta);
+  std::cout << shaping::to_string(s.family) << " shaper for";
+  for (const auto& m : s.modes) std::cout << ' ' << format_number(m.frequency_hz) << " Hz (zeta " << format_number(m.zeta) << ')';
   if (shaping::uses_vtol(family)) std::cout << ", V " << format_number(spec.vtol);
   if (shaping::uses_peak(family)) std::cout << ", P " << format_number(spec.peak);
   std::cout << " (" << shaping::to_string(s.method) << ")\n";
@@ -89,12 +93,13 @@ shaping::ImpulseSequence read_sequence(const AnalyzeArgs& a) {
 
 void run_analyze(const AnalyzeArgs& a) {
   const shaping::ImpulseSequence seq = read_sequence(a);
-  const double f = a.mode.frequency_hz();
-  const double residual = shaping::residual_vibration(seq, f, a.mode.zeta);
-  const auto band = shaping::insensitivity(seq, f, a.mode.zeta, a.level);
+  const auto modes = a.mode.modes();
+  const double f = modes[0].first, zeta = modes[0].second;
+  const double residual = shaping::residual_vibration(seq, f, zeta);
+  const auto band = shaping::insensitivity(seq, f, zeta, a.level);
   nlohmann::ordered_json doc{{"schema", io::kAnalysisSchema},
                      {"frequency_hz", f},
-                     {"zeta", a.mode.zeta},
+                     {"zeta", zeta},
                      {"residual", residual},
                      {"gain", seq.gain()},
                      {"duration_s", seq.duration_s()},
@@ -105,7 +110,20 @@ void run_analyze(const AnalyzeArgs& a) {
     doc["insensitivity"] = nullptr;
     doc["insensitivity_reason"] = band.error().reason;
   }
-  const shaping::VectorDiagram vd = shaping::vector_diagram(seq, f, a.mode.zeta);
+  // Every mode: residual and insensitivity (the top-level fields are the first mode's).
+  nlohmann::ordered_json per_mode = nlohmann::ordered_json::array();
+  for (const auto& [fm, zm] : modes) {
+    const auto b = shaping::insensitivity(seq, fm, zm, a.level);
+    nlohmann::ordered_json m{{"frequency_hz", fm}, {"zeta", zm}, {"residual", shaping::residual_vibration(seq, fm, zm)}};
+    if (b) {
+      m["insensitivity"] = {{"level", b->level}, {"low", b->low}, {"high", b->high}, {"width", b->width}};
+    } else {
+      m["insensitivity"] = nullptr;
+    }
+    per_mode.push_back(m);
+  }
+  doc["modes"] = per_mode;
+  const shaping::VectorDiagram vd = shaping::vector_diagram(seq, f, zeta);
   nlohmann::ordered_json vectors = nlohmann::ordered_json::array();
   for (const auto& v : vd.vectors)
     vectors.push_back({{"time_s", v.time_s}, {"amplitude", v.amplitude}, {"angle_rad", v.angle_rad},
@@ -115,7 +133,7 @@ void run_analyze(const AnalyzeArgs& a) {
     require_in_range("quell shaper analyze", "--curve-low", a.curve_low, 0.0, true, a.curve_high, false);
     require_count_at_least("quell shaper analyze", "--curve-points", a.curve_points, 2);
     const double lo = std::max(a.curve_low, 1e-3);
-    const auto curve = shaping::sensitivity_curve(seq, a.mode.zeta, lo * f, a.curve_high * f, a.curve_points);
+    const auto curve = shaping::sensitivity_curve(seq, zeta, lo * f, a.curve_high * f, a.curve_points);
     io::Series s;
     s.label = "shaper";
     for (const auto& p : curve) {
@@ -123,7 +141,7 @@ void run_analyze(const AnalyzeArgs& a) {
       s.y.push_back(p.residual);
     }
     io::PlotOptions o;
-    o.title = "Sensitivity (zeta " + format_number(a.mode.zeta) + ")";
+    o.title = "Sensitivity (zeta " + format_number(zeta) + ")";
     o.x_label = "frequency / modelling frequency";
     o.y_label = "residual vibration (fraction of unshaped)";
     o.y_reference_lines = {a.level};
@@ -134,8 +152,9 @@ void run_analyze(const AnalyzeArgs& a) {
     print_json(doc);
     return;
   }
-  std::cout << "residual at " << format_number(f) << " Hz, zeta " << format_number(a.mode.zeta) << ": "
-            << format_number(residual) << '\n';
+  for (const auto& m : per_mode)
+    std::cout << "residual at " << format_number(m["frequency_hz"].get<double>()) << " Hz, zeta "
+              << format_number(m["zeta"].get<double>()) << ": " << format_number(m["residual"].get<double>()) << '\n';
   if (band)
     std::cout << "insensitivity at " << format_number(a.level) << ": " << format_number(band->width) << " ("
               << format_number(band->low) << " to " << format_number(band->high) << ")\n";
@@ -163,6 +182,10 @@ void add_shaper_commands(CLI::App& app) {
                      "peak partial sum P of the negative families (report Eq. 2; negzv needs P >= 0.5)")
       ->capture_default_str();
   design->add_option("--humps", d->humps, "number of humps Q of the ei family (1..12)");
+  design->add_option("--multi", d->multi,
+                     "several modes: convolve (per-mode shapers convolved) or direct (zv, zvd: all modes "
+                     "solved together, two modes)")
+      ->capture_default_str();
   design->add_flag("--json", d->json, "print a quell.shaper/1 JSON document (with constraint checks)");
   design->callback([d] { run_design(*d); });
 

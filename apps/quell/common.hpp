@@ -29,15 +29,19 @@ T value_or_fail(Expected<T> e) {
 
 inline void print_json(const nlohmann::ordered_json& doc) { std::cout << doc.dump(2) << '\n'; }
 
-/// Mode options shared by several commands: --freq or --damped-freq, and --zeta.
+/// Mode options shared by several commands: --freq or --damped-freq (repeatable, one per
+/// mode), and --zeta (once for all modes, or once per mode).
 struct ModeOptions {
-  std::optional<double> freq_hz;
-  std::optional<double> damped_freq_hz;
-  double zeta = 0.0;
-  void add_to(CLI::App& app, bool required = true);
-  /// The undamped natural frequency, converting --damped-freq with --zeta; throws
-  /// std::invalid_argument if neither or both are given.
+  std::vector<double> freq_hz;
+  std::vector<double> damped_freq_hz;
+  std::vector<double> zeta;
+  void add_to(CLI::App& app);
+  /// Every mode given, converting --damped-freq with its --zeta; throws std::invalid_argument
+  /// if no frequency is given, both kinds are mixed, or the --zeta count does not fit.
+  [[nodiscard]] std::vector<std::pair<double, double>> modes() const;
+  /// The single mode's undamped frequency; throws if more than one mode is given.
   [[nodiscard]] double frequency_hz() const;
+  [[nodiscard]] double zeta_of_first() const;
 };
 
 /// Registers each command's subcommands on `app`; each sets its own callback.

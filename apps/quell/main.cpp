@@ -11,27 +11,44 @@
 
 namespace quell::cli {
 
-void ModeOptions::add_to(CLI::App& app, bool required) {
+void ModeOptions::add_to(CLI::App& app) {
   auto* f = app.add_option("--freq", freq_hz,
-                           "undamped natural frequency of the mode, Hz (> 0)");
+                           "undamped natural frequency of a mode, Hz (> 0); repeat for several modes");
   auto* fd = app.add_option("--damped-freq", damped_freq_hz,
-                            "damped (ringing) frequency of the mode, Hz; converted with --zeta");
+                            "damped (ringing) frequency of a mode, Hz; converted with its --zeta");
   f->excludes(fd);
   fd->excludes(f);
-  app.add_option("--zeta", zeta, "damping ratio of the mode, in [0, 1)")->capture_default_str();
-  (void)required;  // presence is checked in frequency_hz() so the message names both options
+  app.add_option("--zeta", zeta, "damping ratio in [0, 1): once for all modes or once per mode (default 0)");
+}
+
+std::vector<std::pair<double, double>> ModeOptions::modes() const {
+  const bool damped = !damped_freq_hz.empty();
+  const std::vector<double>& f = damped ? damped_freq_hz : freq_hz;
+  if (f.empty()) fail_input("quell", "--freq HZ (undamped) or --damped-freq HZ is required");
+  if (!(zeta.empty() || zeta.size() == 1 || zeta.size() == f.size()))
+    fail_input("quell", "--zeta is given " + std::to_string(zeta.size()) + " times for " + std::to_string(f.size()) +
+                            " modes; give it once for all modes or once per mode");
+  std::vector<std::pair<double, double>> out;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    const double z = zeta.empty() ? 0.0 : zeta.size() == 1 ? zeta[0] : zeta[i];
+    if (damped) {
+      require_positive("quell", "--damped-freq", f[i], "Hz");
+      require_damping("quell", "--zeta", z);
+      out.emplace_back(undamped_frequency_hz(f[i], z), z);
+    } else {
+      out.emplace_back(f[i], z);
+    }
+  }
+  return out;
 }
 
 double ModeOptions::frequency_hz() const {
-  if (freq_hz && damped_freq_hz)
-    fail_input("quell", "give either --freq or --damped-freq, not both");
-  if (!freq_hz && !damped_freq_hz)
-    fail_input("quell", "--freq HZ (undamped) or --damped-freq HZ is required");
-  if (freq_hz) return *freq_hz;
-  require_positive("quell", "--damped-freq", *damped_freq_hz, "Hz");
-  require_damping("quell", "--zeta", zeta);
-  return undamped_frequency_hz(*damped_freq_hz, zeta);
+  const auto m = modes();
+  if (m.size() != 1) fail_input("quell", "this command takes one mode; " + std::to_string(m.size()) + " were given");
+  return m[0].first;
 }
+
+double ModeOptions::zeta_of_first() const { return modes()[0].second; }
 
 }  // namespace quell::cli
 

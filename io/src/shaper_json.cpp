@@ -23,8 +23,10 @@ nlohmann::ordered_json shaper_to_json(const shaping::Shaper& shaper) {
   nlohmann::ordered_json doc = sequence_to_json(shaper.sequence);
   doc["family"] = std::string(shaping::to_string(shaper.family));
   doc["method"] = std::string(shaping::to_string(shaper.method));
-  doc["modes"] = nlohmann::ordered_json::array(
-      {{{"frequency_hz", shaper.spec.mode.frequency_hz}, {"zeta", shaper.spec.mode.zeta}}});
+  nlohmann::ordered_json modes = nlohmann::ordered_json::array();
+  for (const auto& m : shaper.modes.empty() ? std::vector<shaping::Mode>{shaper.spec.mode} : shaper.modes)
+    modes.push_back({{"frequency_hz", m.frequency_hz}, {"zeta", m.zeta}});
+  doc["modes"] = modes;
   if (shaping::uses_vtol(shaper.family)) doc["vtol"] = shaper.spec.vtol;
   if (shaping::uses_peak(shaper.family)) doc["peak"] = shaper.spec.peak;
   if (shaper.spec.humps) doc["humps"] = *shaper.spec.humps;

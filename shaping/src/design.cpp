@@ -1,5 +1,6 @@
 #include "quell/shaping/design.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 
@@ -7,6 +8,7 @@
 #include "quell/shaping/analysis.hpp"
 #include "quell/shaping/closed_form.hpp"
 #include "quell/shaping/hump_ei.hpp"
+#include "quell/shaping/multi_mode.hpp"
 #include "quell/shaping/negative.hpp"
 
 namespace quell::shaping {
@@ -147,6 +149,7 @@ Expected<Shaper> design(Family family, const ShaperSpec& spec) {
   Shaper out;
   out.family = family;
   out.spec = spec;
+  out.modes = {spec.mode};
   switch (family) {
     case Family::kZv: out.sequence = zv(f, z); break;
     case Family::kZvd: out.sequence = zvd(f, z); break;
@@ -196,6 +199,76 @@ Expected<Shaper> design(Family family, const ShaperSpec& spec) {
     }
   }
   out.checks = checks_for(out, humps);
+  for (const ConstraintCheck& c : out.checks)
+    if (!(c.residual <= 1e-9))
+      return no_solution(std::string(to_string(family)) + ": constraint '" + c.name + "' misses by " +
+                         format_number(c.residual));
+  return out;
+}
+
+MultiMode parse_multi_mode(std::string_view name) {
+  if (name == "convolve") return MultiMode::kConvolve;
+  if (name == "direct") return MultiMode::kDirect;
+  fail_input("shaping::parse_multi_mode", "multi = '" + std::string(name) + "' is not one of convolve, direct");
+}
+
+Expected<Shaper> design(Family family, const std::vector<Mode>& modes, MultiMode multi, const ShaperSpec& spec) {
+  constexpr const char* kWhere = "shaping::design";
+  if (modes.empty()) fail_input(kWhere, "modes is empty; give at least 1 mode");
+  for (std::size_t i = 0; i < modes.size(); ++i) {
+    require_positive(kWhere, "modes[" + std::to_string(i) + "].frequency_hz", modes[i].frequency_hz, "Hz");
+    require_damping(kWhere, "modes[" + std::to_string(i) + "].zeta", modes[i].zeta);
+  }
+  ShaperSpec first = spec;
+  first.mode = modes.front();
+  if (modes.size() == 1) return design(family, first);
+  Shaper out;
+  out.family = family;
+  out.spec = first;
+  out.modes = modes;
+  if (multi == MultiMode::kConvolve) {
+    out.method = Method::kClosedForm;
+    for (std::size_t i = 0; i < modes.size(); ++i) {
+      ShaperSpec one = spec;
+      one.mode = modes[i];
+      auto s = design(family, one);
+      if (!s) return no_solution("mode " + std::to_string(i) + ": " + s.error().reason);
+      out.sequence = i == 0 ? s->sequence : convolve(out.sequence, s->sequence);
+      if (s->method == Method::kSolved) out.method = Method::kSolved;
+      for (ConstraintCheck c : s->checks) {
+        c.name = "mode " + std::to_string(i) + " (alone): " + c.name;
+        out.checks.push_back(c);
+      }
+    }
+  } else {
+    if (family != Family::kZv && family != Family::kZvd)
+      fail_input(kWhere, "multi = direct applies to families zv and zvd, not " + std::string(to_string(family)));
+    if (modes.size() != 2)
+      fail_input(kWhere, "multi = direct solves two modes; " + std::to_string(modes.size()) +
+                             " were given (use convolve)");
+    auto solved = solve_two_mode_direct(modes[0], modes[1], family == Family::kZvd ? 1 : 0);
+    if (!solved) return no_solution(std::string(to_string(family)) + " direct: " + solved.error().reason);
+    out.sequence = solved->sequence;
+    out.method = modes[0].zeta == 0.0 && modes[1].zeta == 0.0 ? Method::kClosedForm : Method::kSolved;
+  }
+  // The combined sequence against every mode.
+  out.checks.erase(std::remove_if(out.checks.begin(), out.checks.end(),
+                                  [](const ConstraintCheck& c) { return c.name.find("(alone)") == std::string::npos; }),
+                   out.checks.end());
+  add(out.checks, "unity gain", out.sequence.gain(), 1.0);
+  add(out.checks, "first impulse at t = 0", out.sequence[0].time_s, 0.0);
+  const bool zero_type = !uses_vtol(family);
+  for (std::size_t i = 0; i < modes.size(); ++i) {
+    const double v = residual_vibration(out.sequence, modes[i].frequency_hz, modes[i].zeta);
+    if (zero_type) {
+      add(out.checks, "residual at mode " + std::to_string(i), v, 0.0);
+    } else {
+      add(out.checks, "residual at mode " + std::to_string(i) + " <= V", v, spec.vtol, true);
+    }
+    if (family == Family::kZvd && multi == MultiMode::kDirect)
+      add(out.checks, "derivative 1 of the vibration vector at mode " + std::to_string(i),
+          vector_derivative(out.sequence, modes[i].frequency_hz, modes[i].zeta, 1), 0.0);
+  }
   for (const ConstraintCheck& c : out.checks)
     if (!(c.residual <= 1e-9))
       return no_solution(std::string(to_string(family)) + ": constraint '" + c.name + "' misses by " +

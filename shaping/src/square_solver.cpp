@@ -26,6 +26,7 @@ struct Layout {
   [[nodiscard]] std::size_t equations() const {
     std::size_t e = free_amps ? 1 : 0;
     e += p->at_model == ModelCondition::kZero ? 2 * (1 + static_cast<std::size_t>(p->model_derivatives)) : 2;
+    for (const ExtraModeZero& m : p->extra_modes) e += 2 * (1 + static_cast<std::size_t>(m.derivatives));
     return e + 2 * p->free_zeros + 2 * p->free_humps;
   }
   double amp(const Eigen::VectorXd& z, std::size_t i) const {
@@ -57,17 +58,17 @@ Sums sums(const Eigen::VectorXd& z, const Layout& L, double r, double zeta) {
   return out;
 }
 
-// sum A_i tau_i^k exp(-zeta (tau_n - tau_i)) exp(i q tau_i) at r = 1: the k-th frequency
-// derivative of the vibration vector, up to a non-zero factor.
-std::pair<double, double> moment(const Eigen::VectorXd& z, const Layout& L, int k, double zeta) {
+// sum A_i tau_i^k exp(-zeta r (tau_n - tau_i)) exp(i r q tau_i): the k-th frequency
+// derivative of the vibration vector at ratio r, up to a non-zero factor.
+std::pair<double, double> moment(const Eigen::VectorXd& z, const Layout& L, int k, double zeta, double r) {
   const double q = std::sqrt(1.0 - zeta * zeta);
   const double tau_n = L.tau(z, L.n - 1);
   double c = 0, s = 0;
   for (std::size_t i = 0; i < L.n; ++i) {
     const double a = L.amp(z, i), tau = L.tau(z, i);
-    const double w = a * std::pow(tau / std::max(tau_n, 1e-300), k) * std::exp(-zeta * (tau_n - tau));
-    c += w * std::cos(q * tau);
-    s += w * std::sin(q * tau);
+    const double w = a * std::pow(tau / std::max(tau_n, 1e-300), k) * std::exp(-zeta * r * (tau_n - tau));
+    c += w * std::cos(r * q * tau);
+    s += w * std::sin(r * q * tau);
   }
   return {c, s};
 }
@@ -91,16 +92,19 @@ Eigen::VectorXd residuals(const Eigen::VectorXd& z, const Layout& L, double zeta
     f(k++) = s.c;
     f(k++) = s.s;
   };
-  if (p.at_model == ModelCondition::kZero) {
-    zero_at(1.0);
-    for (int d = 1; d <= p.model_derivatives; ++d) {
-      const auto [c, s] = moment(z, L, d, zeta);
+  auto zero_with_derivatives = [&](double r, double mode_zeta, int derivatives) {
+    for (int d = 0; d <= derivatives; ++d) {
+      const auto [c, s] = moment(z, L, d, mode_zeta, r);
       f(k++) = c;
       f(k++) = s;
     }
+  };
+  if (p.at_model == ModelCondition::kZero) {
+    zero_with_derivatives(1.0, zeta, p.model_derivatives);
   } else {
     hump_at(1.0);
   }
+  for (const ExtraModeZero& m : p.extra_modes) zero_with_derivatives(m.ratio, m.zeta, m.derivatives);
   for (std::size_t j = 0; j < p.free_zeros; ++j) zero_at(z(static_cast<Eigen::Index>(L.zero_offset() + j)));
   for (std::size_t j = 0; j < p.free_humps; ++j) hump_at(z(static_cast<Eigen::Index>(L.hump_offset() + j)));
   return f;

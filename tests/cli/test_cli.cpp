@@ -235,3 +235,26 @@ TEST(Cli, DemoWritesItsPlotsAndTable) {
   }
   EXPECT_EQ(std::filesystem::exists(out / "demo.json.tmp"), false);
 }
+
+TEST(Cli, TwoModesDirectAndConvolved) {
+  // Report: the 1.0 Hz / 2.25 Hz five-impulse sequence has 5% insensitivity of about +-17%
+  // around the low mode and +-8% around the high mode.
+  const CliRun d = quell("shaper design zvd --freq 1 --freq 2.25 --multi direct --json");
+  ASSERT_EQ(d.code, 0) << d.err;
+  const json s = json::parse(d.out);
+  ASSERT_EQ(s["impulses"].size(), 5u);
+  ASSERT_EQ(s["modes"].size(), 2u);
+  EXPECT_NEAR(s["duration_s"].get<double>(), 4.0 / 3.25, 1e-12);  // Eq. 12
+  const std::string design = std::string("'") + QUELL_BINARY + "' shaper design zvd --freq 1 --freq 2.25 --multi direct --json";
+  const CliRun a = quell("shaper analyze --from - --freq 1 --freq 2.25 --json", design);
+  ASSERT_EQ(a.code, 0) << a.err;
+  const json an = json::parse(a.out);
+  ASSERT_EQ(an["modes"].size(), 2u);
+  EXPECT_NEAR(an["modes"][0]["insensitivity"]["width"].get<double>(), 0.34, 0.01);
+  EXPECT_NEAR(an["modes"][1]["insensitivity"]["width"].get<double>(), 0.16, 0.01);
+  const CliRun c = quell("shaper design zvd --freq 1 --freq 2.25 --zeta 0.05 --zeta 0.02 --json");
+  ASSERT_EQ(c.code, 0) << c.err;
+  EXPECT_EQ(json::parse(c.out)["impulses"].size(), 9u);  // two 3-impulse ZVDs convolved (default)
+  EXPECT_EQ(quell("shaper design ei --freq 1 --freq 2 --multi direct").code, 2);
+  EXPECT_EQ(quell("shaper design zv --freq 1 --freq 2 --zeta 0.1 --zeta 0.1 --zeta 0.1").code, 2);
+}

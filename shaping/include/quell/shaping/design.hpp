@@ -63,7 +63,8 @@ struct ConstraintCheck {
 
 struct Shaper {
   Family family = Family::kZv;
-  ShaperSpec spec;
+  ShaperSpec spec;            ///< spec.mode is the first (modelling) mode
+  std::vector<Mode> modes;    ///< every mode the shaper was designed for
   ImpulseSequence sequence;
   Method method = Method::kClosedForm;
   std::vector<ConstraintCheck> checks;
@@ -74,5 +75,21 @@ struct Shaper {
 /// [1, 12]); returns no solution when a solver-designed family has no verified solution.
 /// Every returned shaper carries its constraint checks, all with residual <= 1e-9.
 Expected<Shaper> design(Family family, const ShaperSpec& spec);
+
+/// How a shaper for several modes is made.
+enum class MultiMode {
+  kConvolve,  ///< one shaper per mode (same family and options), convolved, equal times merged
+  kDirect,    ///< all modes' constraints solved together (families zv, zvd; two modes)
+};
+/// "convolve" or "direct"; throws std::invalid_argument otherwise.
+MultiMode parse_multi_mode(std::string_view name);
+
+/// A shaper for every mode in `modes` (spec.mode is ignored; spec's other options apply to
+/// each). One mode is the same as design(). kDirect: zv gives the three-impulse and zvd the
+/// five-impulse two-mode sequence (report Eqs. 10-16), solved exactly for any damping.
+/// Throws std::invalid_argument for bad input (no modes, bad mode, kDirect with another family
+/// or more than two modes); no solution when a mode's design or the direct solution fails.
+Expected<Shaper> design(Family family, const std::vector<Mode>& modes, MultiMode multi,
+                        const ShaperSpec& spec);
 
 }  // namespace quell::shaping

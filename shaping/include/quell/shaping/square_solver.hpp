@@ -27,6 +27,14 @@ enum class ModelCondition {
   kHump,  ///< vibration V with zero slope at the modelling frequency
 };
 
+/// Zero vibration (and `derivatives` zero frequency derivatives of the vibration vector) at a
+/// further mode, given by its frequency ratio to the modelling frequency and its own damping.
+struct ExtraModeZero {
+  double ratio = 2.0;
+  double zeta = 0.0;
+  int derivatives = 0;
+};
+
 struct SquareProblem {
   std::size_t impulses = 3;
   /// Fixed amplitudes (size == impulses), or empty for free amplitudes with unity gain.
@@ -36,6 +44,7 @@ struct SquareProblem {
   double vtol = 0.05;         ///< hump height
   std::size_t free_zeros = 0;
   std::size_t free_humps = 0;
+  std::vector<ExtraModeZero> extra_modes;  ///< multi-mode direct solutions
 };
 
 /// A point of the unknown space in physical units.

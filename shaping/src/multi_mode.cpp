@@ -1,0 +1,127 @@
+#include "quell/shaping/multi_mode.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "quell/core/units.hpp"
+#include "quell/core/validate.hpp"
+#include "quell/shaping/analysis.hpp"
+#include "quell/shaping/square_solver.hpp"
+
+namespace quell::shaping {
+
+namespace {
+void validate_pair(const char* where, double f1, double f2) {
+  require_positive(where, "f1_hz", f1, "Hz");
+  require_positive(where, "f2_hz", f2, "Hz");
+}
+}  // namespace
+
+ImpulseSequence two_mode_zvd_undamped(double f1_hz, double f2_hz) {
+  validate_pair("shaping::two_mode_zvd_undamped", f1_hz, f2_hz);
+  const double dt = 1.0 / (f1_hz + f2_hz);
+  const double c = std::cos(kTwoPi * f1_hz * dt);
+  const double a1 = 1.0 / (4 * (1 - c) * (1 - c));
+  const double a2 = -c / ((1 - c) * (1 - c));
+  const double a3 = 1 - 2 * (a1 + a2);
+  return ImpulseSequence({{0.0, a1}, {dt, a2}, {2 * dt, a3}, {3 * dt, a2}, {4 * dt, a1}});
+}
+
+ImpulseSequence two_mode_zv_undamped(double f1_hz, double f2_hz) {
+  validate_pair("shaping::two_mode_zv_undamped", f1_hz, f2_hz);
+  const double dt = 1.0 / (f1_hz + f2_hz);
+  const double s = std::pow(std::sin(kPi * f1_hz * dt), 2);
+  return ImpulseSequence({{0.0, 1 / (4 * s)}, {dt, (2 * s - 1) / (2 * s)}, {2 * dt, 1 / (4 * s)}});
+}
+
+ImpulseSequence two_mode_zvd_fit(const Mode& a, const Mode& b) {
+  const double lo = std::min(a.frequency_hz, b.frequency_hz), hi = std::max(a.frequency_hz, b.frequency_hz);
+  validate_pair("shaping::two_mode_zvd_fit", lo, hi);
+  const double r = hi / lo, z = 0.5 * (a.zeta + b.zeta), td = 1.0 / lo;
+  const double r2 = r * r, z2 = z * z;
+  const double a1 = .1033 - .0899 * r + .0459 * r2 + .2465 * z + .2411 * r * z + .0155 * r2 * z;
+  const double a2 = .0446 + .2903 * r - .1005 * r2 + 1.5768 * z - .9519 * r * z + .2216 * r2 * z;
+  const double a3 = .7030 - .3964 * r + .1076 * r2 - 1.4736 * z + 1.5214 * r * z - .4604 * r2 * z;
+  const double a4 = .0451 + .2846 * r - .0982 * r2 + .3336 * z - 1.4657 * r * z + .4953 * r2 * z;
+  const double a5 = .1037 - .0884 * r + .0452 * r2 - .6813 * z + .6529 * r * z - .2714 * r2 * z;
+  const double t2 = (.753 - .306 * r + .047 * r2 + 2.017 * z - 2.694 * r * z + .889 * r2 * z - 12.796 * z2 +
+                     16.342 * r * z2 - 4.860 * r2 * z2) * td;
+  const double t3 = (1.453 - .551 * r + .0788 * r2 - .143 * z + .232 * r * z - .0599 * r2 * z + 3.687 * z2 -
+                     4.543 * r * z2 + 1.519 * r2 * z2) * td;
+  const double t4 = (2.208 - .858 * r + .127 * r2 + 2.052 * z - 2.662 * r * z + .857 * r2 * z - 9.054 * z2 +
+                     12.045 * r * z2 - 3.561 * r2 * z2) * td;
+  const double t5 = (2.908 - 1.102 * r + .158 * r2 + .757 * z - .821 * r * z + .205 * r2 * z + 5.150 * z2 -
+                     6.010 * r * z2 + 2.001 * r2 * z2) * td;
+  return ImpulseSequence({{0.0, a1}, {t2, a2}, {t3, a3}, {t4, a4}, {t5, a5}});
+}
+
+Expected<MultiModeSolution> solve_two_mode_direct(const Mode& a, const Mode& b, int derivatives) {
+  constexpr const char* kWhere = "shaping::solve_two_mode_direct";
+  require_positive(kWhere, "modes[0].frequency_hz", a.frequency_hz, "Hz");
+  require_positive(kWhere, "modes[1].frequency_hz", b.frequency_hz, "Hz");
+  require_damping(kWhere, "modes[0].zeta", a.zeta);
+  require_damping(kWhere, "modes[1].zeta", b.zeta);
+  if (derivatives != 0 && derivatives != 1)
+    fail_input(kWhere, "derivatives = " + std::to_string(derivatives) + " must be 0 (ZV) or 1 (ZVD)");
+  if (std::abs(a.frequency_hz - b.frequency_hz) <= 1e-9 * a.frequency_hz)
+    fail_input(kWhere, "the two modes have the same frequency; design a single-mode shaper");
+  const Mode& lo = a.frequency_hz < b.frequency_hz ? a : b;
+  const Mode& hi = a.frequency_hz < b.frequency_hz ? b : a;
+  SquareProblem p;
+  p.impulses = derivatives == 1 ? 5 : 3;
+  p.at_model = ModelCondition::kZero;
+  p.model_derivatives = derivatives;
+  p.extra_modes = {{hi.frequency_hz / lo.frequency_hz, hi.zeta, derivatives}};
+  // The modelling mode carries the low mode's damping; the extra mode its own.
+  const ImpulseSequence undamped = derivatives == 1 ? two_mode_zvd_undamped(lo.frequency_hz, hi.frequency_hz)
+                                                    : two_mode_zv_undamped(lo.frequency_hz, hi.frequency_hz);
+  std::vector<SquareState> starts;
+  if (lo.zeta == 0.0 && hi.zeta == 0.0) {
+    starts.push_back({undamped.impulses(), {}, {}});
+  } else if (derivatives == 1) {
+    starts.push_back({two_mode_zvd_fit(lo, hi).impulses(), {}, {}});
+  }
+  Expected<SquareSolution> solved = no_solution("no start converged");
+  for (const SquareState& s : starts) {
+    solved = solve_square(p, lo.frequency_hz, lo.zeta, s);
+    if (solved) break;
+  }
+  if (!solved) {
+    // Continuation: scale both dampings together from 0.
+    SquareState st{undamped.impulses(), {}, {}};
+    double lam = 0.0, step = 0.25;
+    int iterations = 0;
+    SquareSolution last;
+    while (lam < 1.0) {
+      const double next = std::min(1.0, lam + step);
+      p.extra_modes[0].zeta = next * hi.zeta;
+      auto r = solve_square(p, lo.frequency_hz, next * lo.zeta, st);
+      if (r) {
+        st = r->state;
+        iterations += r->newton_iterations;
+        last = *r;
+        lam = next;
+        step = std::min(0.5, 1.5 * step);
+      } else if ((step *= 0.5) < 1e-4) {
+        return no_solution("continuation in damping stopped at " + format_number(lam) + " of the way");
+      }
+    }
+    last.newton_iterations = iterations;
+    solved = last;
+  }
+  const auto& imps = solved->state.impulses;
+  for (std::size_t i = 0; i < imps.size(); ++i) {
+    if (!(imps[i].amplitude > 0.0))
+      return no_solution("the direct two-mode solution has a negative impulse (amplitudes must be >= 0; "
+                         "the undamped ZVD sequence turns negative for f2/f1 > 3): use convolution");
+    if (i > 0 && !(imps[i].time_s > imps[i - 1].time_s)) return no_solution("solution has impulse times out of order");
+  }
+  ImpulseSequence seq(imps);
+  for (const Mode& m : {lo, hi})
+    if (residual_vibration(seq, m.frequency_hz, m.zeta) > 1e-9)
+      return no_solution("solution leaves vibration at " + format_number(m.frequency_hz) + " Hz");
+  return MultiModeSolution{seq, solved->max_equation_error, solved->newton_iterations};
+}
+
+}  // namespace quell::shaping
