@@ -1,6 +1,8 @@
 #include "quell/shaping/closed_form.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "quell/core/units.hpp"
@@ -153,6 +155,37 @@ ImpulseSequence ei_multi_hump_undamped(double frequency_hz, double vtol, int hum
     times[k] = 0.5 * t * static_cast<double>(k);
   }
   return make(amps, times);
+}
+
+HumpFeatures ei_multi_hump_features(double vtol, int humps) {
+  validate_vtol("shaping::ei_multi_hump_features", vtol);
+  if (humps < 1 || humps > 40)
+    fail_input("shaping::ei_multi_hump_features", "humps = " + std::to_string(humps) + " must be in [1, 40]");
+  const bool odd = humps % 2 == 1;
+  const int d = odd ? (humps + 1) / 2 : humps + 1;
+  const double x1 = std::cosh(std::acosh(1.0 / vtol) / d);
+  // theta = pi r / 2; Q odd: x = ((x1 + 1) cos 2 theta + (x1 - 1)) / 2, Q even: x = x1 cos theta.
+  auto ratio_of = [&](double x) {
+    const double theta = odd ? 0.5 * std::acos((2 * x - (x1 - 1)) / (x1 + 1)) : std::acos(x / x1);
+    return 2 * theta / kPi;
+  };
+  // Chebyshev T_d on [-1, 1]: extrema at cos(k pi / d), roots at cos((k - 1/2) pi / d). Going
+  // down in ratio from 1 (x = -1 for Q odd, x = 0 for Q even) towards r = 0 (x = x1 > 1).
+  std::vector<std::pair<double, bool>> feats;  // (x, is zero)
+  for (int k = 1; k <= d; ++k) feats.push_back({std::cos((k - 0.5) * kPi / d), true});
+  for (int k = 1; k < d; ++k) feats.push_back({std::cos(k * kPi / d), false});
+  HumpFeatures out;
+  std::vector<std::pair<double, bool>> below;
+  for (const auto& [x, zero] : feats) {
+    if (!odd && x <= 1e-15) continue;  // Q even: only x in (0, 1] lies below the modelling frequency
+    below.push_back({ratio_of(x), zero});
+  }
+  std::sort(below.begin(), below.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  for (const auto& [r, zero] : below) {
+    out.lower.push_back(r);
+    out.lower_is_zero.push_back(zero);
+  }
+  return out;
 }
 
 }  // namespace quell::shaping

@@ -126,7 +126,7 @@ std::optional<ImpulseSequence> negative_table_fit(NegativeKind kind, double freq
 }
 
 Expected<NegativeSolution> solve_negative(NegativeKind kind, double frequency_hz, double zeta, double peak,
-                                          double vtol) {
+                                          double vtol, SolverStart start_from) {
   constexpr const char* kWhere = "shaping::solve_negative";
   validate(kWhere, frequency_hz, zeta, peak);
   if (kind == NegativeKind::kEi) require_in_range(kWhere, "vtol", vtol, 0.0, false, 1.0, false);
@@ -162,6 +162,7 @@ Expected<NegativeSolution> solve_negative(NegativeKind kind, double frequency_hz
     for (std::size_t i = 0; i < 5; ++i) imps.push_back({g[i] * td, p.fixed_amplitudes[i]});
     starts.push_back(with_zeros(imps));
   }
+  if (start_from == SolverStart::kCold) starts.clear();
   for (const SquareState& s : starts) {
     auto solved = solve_square(p, frequency_hz, zeta, s);
     if (solved) {

@@ -8,7 +8,6 @@
 
 #include "quell/core/units.hpp"
 #include "quell/core/validate.hpp"
-#include "quell/shaping/analysis.hpp"
 
 namespace quell::shaping {
 
@@ -141,13 +140,14 @@ double newton(Eigen::VectorXd& z, const Layout& L, double zeta, int& iterations)
   const auto m = static_cast<Eigen::Index>(L.unknowns());
   Eigen::VectorXd f = residuals(z, L, zeta);
   Eigen::MatrixXd jac(m, m);
-  for (int it = 0; it < 60 && f.lpNorm<Eigen::Infinity>() > 1e-14; ++it) {
+  for (int it = 0; it < 30 && f.lpNorm<Eigen::Infinity>() > 1e-14; ++it) {
+    // Forward differences: half the cost of central ones; Newton still converges to the
+    // 1e-12 target because the Jacobian's 1e-7-relative error only slows the last step.
     for (Eigen::Index j = 0; j < m; ++j) {
       const double h = 1e-7 * std::max(1.0, std::abs(z(j)));
-      Eigen::VectorXd zp = z, zm = z;
+      Eigen::VectorXd zp = z;
       zp(j) += h;
-      zm(j) -= h;
-      jac.col(j) = (residuals(zp, L, zeta) - residuals(zm, L, zeta)) / (2 * h);
+      jac.col(j) = (residuals(zp, L, zeta) - f) / h;
     }
     const Eigen::VectorXd step = jac.partialPivLu().solve(-f);
     if (!step.allFinite()) break;
@@ -215,7 +215,7 @@ Expected<SquareSolution> continue_in_zeta(const SquareProblem& problem, double f
   Eigen::VectorXd z = pack(L, start, w_m);
   SquareSolution sol;
   double err = newton(z, L, zeta_from, sol.newton_iterations);
-  double done = zeta_from, step = 0.02;
+  double done = zeta_from, step = 0.05;
   const double dir = zeta_to >= zeta_from ? 1.0 : -1.0;
   while (err < kConverged && std::abs(zeta_to - done) > 0) {
     const double next = dir > 0 ? std::min(zeta_to, done + step) : std::max(zeta_to, done - step);
@@ -225,7 +225,7 @@ Expected<SquareSolution> continue_in_zeta(const SquareProblem& problem, double f
       z = trial;
       done = next;
       err = e;
-      step = std::min(0.05, step * 1.5);
+      step = std::min(0.1, step * 2.0);
     } else if ((step *= 0.5) < 1e-5) {
       err = e;
       break;
@@ -237,27 +237,6 @@ Expected<SquareSolution> continue_in_zeta(const SquareProblem& problem, double f
   sol.max_equation_error = err;
   sol.state = unpack(L, z, w_m);
   return sol;
-}
-
-void sensitivity_features(const ImpulseSequence& seq, double frequency_hz, double zeta,
-                          std::size_t per_side, std::vector<double>& lower,
-                          std::vector<double>& upper) {
-  constexpr double kStep = 1e-4;
-  auto v = [&](double r) { return residual_vibration(seq, r * frequency_hz, zeta); };
-  auto scan = [&](double dir, std::vector<double>& out) {
-    double r0 = 1.0, v0 = v(r0), r1 = 1.0 + dir * kStep, v1 = v(r1);
-    while (out.size() < per_side && r1 > kStep && r1 < 3.0) {
-      const double r2 = r1 + dir * kStep, v2 = v(r2);
-      if ((v1 < v0 && v1 <= v2) || (v1 > v0 && v1 >= v2)) {
-        const double denom = v0 - 2 * v1 + v2;
-        const double shift = denom != 0.0 ? 0.5 * (v0 - v2) / denom : 0.0;
-        out.push_back(r1 + dir * kStep * shift);
-      }
-      r0 = r1; v0 = v1; r1 = r2; v1 = v2;
-    }
-  };
-  scan(-1.0, lower);
-  scan(+1.0, upper);
 }
 
 }  // namespace quell::shaping

@@ -130,3 +130,27 @@ TEST(MultiHumpEi, AnyNumberOfHumpsUndampedAndDamped) {
     EXPECT_EQ(d->sequence.size(), static_cast<std::size_t>(q + 2));
   }
 }
+
+TEST(MultiHumpEi, FeaturesAreTheZerosAndHumpsOfTheCurve) {
+  for (int q = 1; q <= 7; ++q) {
+    SCOPED_TRACE("Q " + std::to_string(q));
+    const ImpulseSequence s = ei_multi_hump_undamped(1.0, 0.08, q);
+    const HumpFeatures f = ei_multi_hump_features(0.08, q);
+    ASSERT_EQ(f.lower.size(), static_cast<std::size_t>(q));
+    for (std::size_t j = 0; j < f.lower.size(); ++j) {
+      const double r = f.lower[j];
+      if (j > 0) {
+        EXPECT_LT(r, f.lower[j - 1]);
+      }
+      EXPECT_EQ(f.lower_is_zero[j], (q % 2 == 1) == (j % 2 == 0));  // alternate; zero first for odd Q
+      for (double rr : {r, 2.0 - r}) {
+        if (f.lower_is_zero[j]) {
+          EXPECT_LT(residual_vibration(s, rr, 0.0), 1e-12);
+        } else {
+          EXPECT_NEAR(residual_vibration(s, rr, 0.0), 0.08, 1e-12);
+          EXPECT_NEAR(residual_slope(s, rr, 0.0), 0.0, 1e-10);
+        }
+      }
+    }
+  }
+}

@@ -7,6 +7,8 @@
 /// rounding; "fit" forms are the report's polynomial fits, kept as starting points and
 /// cross-checks (their error is measured in tests/shaping/test_closed_form.cpp).
 
+#include <vector>
+
 #include "quell/shaping/impulse_sequence.hpp"
 
 namespace quell::shaping {
@@ -46,5 +48,14 @@ ImpulseSequence ei3_undamped(double frequency_hz, double vtol);
 /// that the gain is 1 at f = 0 and every hump has height exactly V. Equals ei_undamped,
 /// ei2_undamped and ei3_undamped for Q = 1, 2, 3 (tested). Throws for humps outside [1, 40].
 ImpulseSequence ei_multi_hump_undamped(double frequency_hz, double vtol, int humps);
+
+/// Frequency ratios (f / f_n) of the zeros and humps of ei_multi_hump_undamped below the
+/// modelling frequency, nearest first (those above are 2 - r by symmetry), from the Chebyshev
+/// polynomial's roots and extrema; the modelling frequency itself is not listed.
+struct HumpFeatures {
+  std::vector<double> lower;      ///< ratios below 1, nearest first
+  std::vector<bool> lower_is_zero;  ///< whether each is a zero (else a hump)
+};
+HumpFeatures ei_multi_hump_features(double vtol, int humps);
 
 }  // namespace quell::shaping

@@ -19,6 +19,7 @@
 
 #include "quell/core/expected.hpp"
 #include "quell/shaping/impulse_sequence.hpp"
+#include "quell/shaping/square_solver.hpp"
 
 namespace quell::shaping {
 
@@ -37,6 +38,7 @@ inline constexpr int kMaxHumps = 12;
 /// 0 < vtol < 1 (throws std::invalid_argument otherwise). Returns no solution when Newton
 /// does not converge or the result breaks a constraint (ordering, positive amplitudes,
 /// residual <= vtol between the outer zeros); it never returns an unchecked shaper.
-Expected<HumpEiSolution> solve_hump_ei(int humps, double frequency_hz, double zeta, double vtol);
+Expected<HumpEiSolution> solve_hump_ei(int humps, double frequency_hz, double zeta, double vtol,
+                                       SolverStart start = SolverStart::kWarm);
 
 }  // namespace quell::shaping

@@ -17,6 +17,7 @@
 
 #include "quell/core/expected.hpp"
 #include "quell/shaping/impulse_sequence.hpp"
+#include "quell/shaping/square_solver.hpp"
 
 namespace quell::shaping {
 
@@ -47,7 +48,8 @@ struct NegativeSolution {
 /// Verified before returning: ordered times, the vibration constraints to 1e-9, partial sums
 /// <= P. Throws std::invalid_argument for bad input; no solution otherwise.
 Expected<NegativeSolution> solve_negative(NegativeKind kind, double frequency_hz, double zeta,
-                                          double peak, double vtol = 0.05);
+                                          double peak, double vtol = 0.05,
+                                          SolverStart start = SolverStart::kWarm);
 
 /// Unity-magnitude ZV: amplitudes [1, -1, 1], zero vibration at the mode (undamped: 0, T/6, T/3).
 Expected<NegativeSolution> solve_umzv(double frequency_hz, double zeta);

@@ -3,7 +3,7 @@
 /// which amplitudes are fixed, which zeros and humps the sensitivity curve has) makes the
 /// constraints a square nonlinear system. Solved by damped Newton on the non-dimensional
 /// unknowns (amplitudes, times w_m t, and the unknown zero and hump frequency ratios), with a
-/// central-difference Jacobian, from a warm start; every solution is verified by the caller.
+/// forward-difference Jacobian, from a warm start; every solution is verified by the caller.
 ///
 /// Equations (C + iS = sum A_i exp(-zeta r (tau_n - tau_i)) exp(i r sqrt(1 - zeta^2) tau_i),
 /// r = w / w_m, tau = w_m t):
@@ -21,6 +21,11 @@
 #include "quell/shaping/impulse_sequence.hpp"
 
 namespace quell::shaping {
+
+/// Where a solver starts: kWarm uses closed forms and published fits at the requested
+/// parameters; kCold only continues from the undamped (or tabulated) solution. Both return
+/// the same verified shaper; kCold exists to measure what the warm start saves (bench/).
+enum class SolverStart { kWarm, kCold };
 
 enum class ModelCondition {
   kZero,  ///< zero vibration at the modelling frequency (plus model_derivatives derivatives)
@@ -74,12 +79,5 @@ Expected<SquareSolution> solve_square(const SquareProblem& problem, double frequ
 Expected<SquareSolution> continue_in_zeta(const SquareProblem& problem, double frequency_hz,
                                           double zeta_from, double zeta_to,
                                           const SquareState& start);
-
-/// Local extrema of the residual-vibration curve of `seq` (mode frequency_hz, zeta) on each side
-/// of the modelling frequency, nearest first, up to `per_side` each, scanning ratios in
-/// (0, 3) in steps of 1e-4: the zeros and humps a continuation starts from.
-void sensitivity_features(const ImpulseSequence& seq, double frequency_hz, double zeta,
-                          std::size_t per_side, std::vector<double>& lower,
-                          std::vector<double>& upper);
 
 }  // namespace quell::shaping

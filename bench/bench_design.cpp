@@ -1,0 +1,114 @@
+// Design time per family over a grid of parameters: median and worst per design (counters,
+// microseconds), and each solver family warm-started against the same problems from a cold start.
+
+#include <algorithm>
+#include <chrono>
+#include <functional>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+#include "quell/shaping/design.hpp"
+#include "quell/shaping/hump_ei.hpp"
+#include "quell/shaping/multi_mode.hpp"
+#include "quell/shaping/negative.hpp"
+#include "ratio.hpp"
+
+namespace {
+
+using Case = std::function<bool()>;  // one design; returns whether it found a solution
+
+// Times every case (best of 3 repeats each), reports median and worst as counters.
+void run_grid(benchmark::State& state, const std::vector<Case>& cases) {
+  std::vector<double> us(cases.size(), 1e300);
+  std::size_t solved = 0;
+  for (auto _ : state) {
+    solved = 0;
+    for (std::size_t i = 0; i < cases.size(); ++i) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const bool ok = cases[i]();
+      const double dt = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+      us[i] = std::min(us[i], dt);
+      solved += ok ? 1 : 0;
+    }
+  }
+  std::vector<double> sorted = us;
+  std::sort(sorted.begin(), sorted.end());
+  state.counters["median_us"] = sorted[sorted.size() / 2];
+  state.counters["worst_us"] = sorted.back();
+  state.counters["cases"] = static_cast<double>(cases.size());
+  state.counters["solved"] = static_cast<double>(solved);
+}
+
+quell::shaping::ShaperSpec spec(double f, double z, double v = 0.05, double p = 1.0) {
+  quell::shaping::ShaperSpec s;
+  s.mode = {f, z};
+  s.vtol = v;
+  s.peak = p;
+  return s;
+}
+
+std::vector<Case> closed_form_cases() {
+  std::vector<Case> c;
+  for (auto fam : {quell::shaping::Family::kZv, quell::shaping::Family::kZvd, quell::shaping::Family::kZvddd,
+                   quell::shaping::Family::kMzv})
+    for (double z = 0.0; z < 0.3; z += 0.02)
+      c.push_back([=] { return quell::shaping::design(fam, spec(1.0, z)).has_value(); });
+  return c;
+}
+
+std::vector<Case> ei_cases(int humps, quell::shaping::SolverStart start) {
+  std::vector<Case> c;
+  for (double z = 0.02; z < 0.2; z += 0.03)
+    for (double v : {0.02, 0.05, 0.1})
+      c.push_back([=] { return quell::shaping::solve_hump_ei(humps, 1.0, z, v, start).has_value(); });
+  return c;
+}
+
+std::vector<Case> negative_cases(quell::shaping::NegativeKind kind, quell::shaping::SolverStart start) {
+  std::vector<Case> c;
+  for (double p : {1.0, 1.5, 2.0, 3.0, 4.0})
+    for (double z : {0.0, 0.05, 0.1, 0.2})
+      c.push_back([=] { return quell::shaping::solve_negative(kind, 1.0, z, p, 0.05, start).has_value(); });
+  return c;
+}
+
+std::vector<Case> two_mode_cases() {
+  std::vector<Case> c;
+  for (double r : {1.2, 1.5, 2.0, 2.5})
+    for (double z : {0.0, 0.05, 0.1})
+      c.push_back([=] { return quell::shaping::solve_two_mode_direct({1.0, z}, {r, z}, 1).has_value(); });
+  return c;
+}
+
+void BM_Design_ClosedForms(benchmark::State& s) { run_grid(s, closed_form_cases()); }
+void BM_Design_Ei1_Warm(benchmark::State& s) { run_grid(s, ei_cases(1, quell::shaping::SolverStart::kWarm)); }
+void BM_Design_Ei1_Cold(benchmark::State& s) { run_grid(s, ei_cases(1, quell::shaping::SolverStart::kCold)); }
+void BM_Design_Ei3_Warm(benchmark::State& s) { run_grid(s, ei_cases(3, quell::shaping::SolverStart::kWarm)); }
+void BM_Design_Ei3_Cold(benchmark::State& s) { run_grid(s, ei_cases(3, quell::shaping::SolverStart::kCold)); }
+void BM_Design_NegEi_Warm(benchmark::State& s) {
+  run_grid(s, negative_cases(quell::shaping::NegativeKind::kEi, quell::shaping::SolverStart::kWarm));
+}
+void BM_Design_NegEi_Cold(benchmark::State& s) {
+  run_grid(s, negative_cases(quell::shaping::NegativeKind::kEi, quell::shaping::SolverStart::kCold));
+}
+void BM_Design_NegZvd_Warm(benchmark::State& s) {
+  run_grid(s, negative_cases(quell::shaping::NegativeKind::kZvd, quell::shaping::SolverStart::kWarm));
+}
+void BM_Design_TwoModeZvdDirect(benchmark::State& s) { run_grid(s, two_mode_cases()); }
+
+BENCHMARK(BM_Design_ClosedForms)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Design_Ei1_Warm)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Design_Ei1_Cold)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Design_Ei3_Warm)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Design_Ei3_Cold)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Design_NegZvd_Warm)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Design_NegEi_Warm)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Design_NegEi_Cold)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Design_TwoModeZvdDirect)->Unit(benchmark::kMillisecond);
+
+const bool r1 = quell::bench::register_ratio({"BM_Design_Ei1_Warm", "BM_Design_Ei1_Cold", "damped EI grid: warm start vs continuation from zeta = 0"});
+const bool r2 = quell::bench::register_ratio({"BM_Design_Ei3_Warm", "BM_Design_Ei3_Cold", "damped 3-hump EI grid: warm vs cold"});
+const bool r3 = quell::bench::register_ratio({"BM_Design_NegEi_Warm", "BM_Design_NegEi_Cold", "negative EI grid: table/guess start vs homotopy in P"});
+
+}  // namespace
