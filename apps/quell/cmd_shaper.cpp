@@ -13,6 +13,7 @@
 #include "quell/io/svg_plot.hpp"
 #include "quell/shaping/analysis.hpp"
 #include "quell/shaping/design.hpp"
+#include "quell/shaping/lowpass.hpp"
 
 namespace quell::cli {
 
@@ -25,8 +26,31 @@ struct DesignArgs {
   double peak = 1.0;
   std::optional<int> humps;
   std::string multi = "convolve";
+  std::optional<std::string> lowpass;  // "PASS_HZ:STOP_HZ:TAPS"
+  std::optional<double> lowpass_rate_hz;
+  std::optional<std::string> svg;
+  double svg_max_hz = 0.0;
   bool json = false;
 };
+
+// Parses "PASS_HZ:STOP_HZ:TAPS".
+shaping::LowPass parse_lowpass(const std::string& text, std::optional<double> rate) {
+  const auto a = text.find(':'), b = text.find(':', a == std::string::npos ? a : a + 1);
+  if (a == std::string::npos || b == std::string::npos)
+    fail_input("quell shaper design", "--lowpass = '" + text + "' must be PASS_HZ:STOP_HZ:TAPS");
+  if (!rate) fail_input("quell shaper design", "--lowpass needs --lowpass-rate HZ (the filter's sample rate)");
+  double pass = 0, stop = 0;
+  int taps = 0;
+  try {
+    std::size_t used = 0;
+    pass = std::stod(text.substr(0, a), &used);
+    stop = std::stod(text.substr(a + 1, b - a - 1));
+    taps = std::stoi(text.substr(b + 1));
+  } catch (const std::exception&) {
+    fail_input("quell shaper design", "--lowpass = '" + text + "' must be PASS_HZ:STOP_HZ:TAPS with numbers");
+  }
+  return shaping::design_lowpass(pass, stop, taps, *rate);
+}
 
 struct AnalyzeArgs {
   std::optional<std::string> impulses;
@@ -51,8 +75,55 @@ void run_design(const DesignArgs& a) {
   spec.peak = a.peak;
   spec.humps = a.humps;
   const shaping::Shaper s = value_or_fail(shaping::design(family, modes, multi, spec));
+  nlohmann::ordered_json doc = io::shaper_to_json(s);
+  std::optional<shaping::LowPass> lp;
+  if (a.lowpass) {
+    lp = parse_lowpass(*a.lowpass, a.lowpass_rate_hz);
+    nlohmann::ordered_json taps = nlohmann::ordered_json::array();
+    for (const auto& i : lp->filter.impulses()) taps.push_back(i.amplitude);
+    const shaping::ImpulseSequence series = shaping::convolve(s.sequence, lp->filter);
+    double alone = 0, with = 0;
+    for (double f = lp->stop_hz; f <= 0.5 * lp->sample_rate_hz; f += 0.01 * lp->stop_hz) {
+      alone = std::max(alone, std::abs(shaping::frequency_response(s.sequence, f)));
+      with = std::max(with, std::abs(shaping::frequency_response(series, f)));
+    }
+    doc["lowpass"] = {{"pass_hz", lp->pass_hz},
+                      {"stop_hz", lp->stop_hz},
+                      {"sample_rate_hz", lp->sample_rate_hz},
+                      {"taps", taps},
+                      {"added_delay_s", lp->delay_s},
+                      {"series_duration_s", series.duration_s()},
+                      {"stop_band_max_gain_shaper", alone},
+                      {"stop_band_max_gain_series", with},
+                      {"note", "apply the filter in series with the shaper (not convolved) to save run-time work"}};
+  }
+  if (a.svg) {
+    // High-mode sensitivity of the shaper (and of the series with the low-pass), FIGS. 16, 20, 22.
+    const double top = a.svg_max_hz > 0 ? a.svg_max_hz
+                       : lp ? 0.5 * lp->sample_rate_hz : 10.0 * s.modes.front().frequency_hz;
+    require_positive("quell shaper design", "--svg-max-hz", top, "Hz");
+    std::vector<io::Series> series(lp ? 2 : 1);
+    series[0].label = std::string(shaping::to_string(s.family));
+    if (lp) series[1].label = series[0].label + " + low-pass";
+    const shaping::ImpulseSequence with = lp ? shaping::convolve(s.sequence, lp->filter) : s.sequence;
+    for (int k = 1; k <= 2000; ++k) {
+      const double f = top * k / 2000.0;
+      series[0].x.push_back(f);
+      series[0].y.push_back(100 * std::abs(shaping::frequency_response(s.sequence, f)));
+      if (lp) {
+        series[1].x.push_back(f);
+        series[1].y.push_back(100 * std::abs(shaping::frequency_response(with, f)));
+      }
+    }
+    io::PlotOptions o;
+    o.title = "High-mode sensitivity (undamped)";
+    o.x_label = "frequency, Hz";
+    o.y_label = "vibration, % of unshaped";
+    o.y_reference_lines = {100.0};
+    io::write_svg_plot(*a.svg, series, o);
+  }
   if (a.json) {
-    print_json(io::shaper_to_json(s));
+    print_json(doc);
     return;
   }
   std::cout << shaping::to_string(s.family) << " shaper for";
@@ -186,6 +257,12 @@ void add_shaper_commands(CLI::App& app) {
                      "several modes: convolve (per-mode shapers convolved) or direct (zv, zvd: all modes "
                      "solved together, two modes)")
       ->capture_default_str();
+  design->add_option("--lowpass", d->lowpass,
+                     "FIR low-pass in series, PASS_HZ:STOP_HZ:TAPS (least-squares linear phase); reports its "
+                     "delay and stop-band gain");
+  design->add_option("--lowpass-rate", d->lowpass_rate_hz, "sample rate of the low-pass filter, Hz");
+  design->add_option("--svg", d->svg, "write the high-mode sensitivity curve (|S|, undamped) to this SVG file");
+  design->add_option("--svg-max-hz", d->svg_max_hz, "highest frequency of that curve, Hz (default 10 x the mode)");
   design->add_flag("--json", d->json, "print a quell.shaper/1 JSON document (with constraint checks)");
   design->callback([d] { run_design(*d); });
 

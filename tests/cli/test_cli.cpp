@@ -258,3 +258,19 @@ TEST(Cli, TwoModesDirectAndConvolved) {
   EXPECT_EQ(quell("shaper design ei --freq 1 --freq 2 --multi direct").code, 2);
   EXPECT_EQ(quell("shaper design zv --freq 1 --freq 2 --zeta 0.1 --zeta 0.1 --zeta 0.1").code, 2);
 }
+
+TEST(Cli, LowPassInSeriesAndHighModeCurve) {
+  const auto svg = temp_dir() / "high.svg";
+  const CliRun r = quell("shaper design negei --freq 1 --peak 1 --lowpass 1:12:13 --lowpass-rate 100 --svg '" +
+                         svg.string() + "' --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json d = json::parse(r.out);
+  ASSERT_TRUE(d.contains("lowpass"));
+  EXPECT_EQ(d["lowpass"]["taps"].size(), 13u);
+  EXPECT_NEAR(d["lowpass"]["added_delay_s"].get<double>(), 0.06, 1e-12);
+  EXPECT_GT(d["lowpass"]["stop_band_max_gain_shaper"].get<double>(), 1.0);
+  EXPECT_LT(d["lowpass"]["stop_band_max_gain_series"].get<double>(), 0.35);
+  EXPECT_THAT(slurp(svg), HasSubstr("low-pass"));
+  EXPECT_EQ(quell("shaper design negei --freq 1 --lowpass 1:12:13").code, 2);  // no rate
+  EXPECT_EQ(quell("shaper design negei --freq 1 --lowpass 12:1:13 --lowpass-rate 100").code, 2);
+}
