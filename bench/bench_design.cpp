@@ -27,7 +27,8 @@ void run_grid(benchmark::State& state, const std::vector<Case>& cases) {
     for (std::size_t i = 0; i < cases.size(); ++i) {
       const auto t0 = std::chrono::steady_clock::now();
       const bool ok = cases[i]();
-      const double dt = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+      const double dt =
+          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
       us[i] = std::min(us[i], dt);
       solved += ok ? 1 : 0;
     }
@@ -50,8 +51,8 @@ quell::shaping::ShaperSpec spec(double f, double z, double v = 0.05, double p = 
 
 std::vector<Case> closed_form_cases() {
   std::vector<Case> c;
-  for (auto fam : {quell::shaping::Family::kZv, quell::shaping::Family::kZvd, quell::shaping::Family::kZvddd,
-                   quell::shaping::Family::kMzv})
+  for (auto fam : {quell::shaping::Family::kZv, quell::shaping::Family::kZvd,
+                   quell::shaping::Family::kZvddd, quell::shaping::Family::kMzv})
     for (double z = 0.0; z < 0.3; z += 0.02)
       c.push_back([=] { return quell::shaping::design(fam, spec(1.0, z)).has_value(); });
   return c;
@@ -61,15 +62,18 @@ std::vector<Case> ei_cases(int humps, quell::shaping::SolverStart start) {
   std::vector<Case> c;
   for (double z = 0.02; z < 0.2; z += 0.03)
     for (double v : {0.02, 0.05, 0.1})
-      c.push_back([=] { return quell::shaping::solve_hump_ei(humps, 1.0, z, v, start).has_value(); });
+      c.push_back(
+          [=] { return quell::shaping::solve_hump_ei(humps, 1.0, z, v, start).has_value(); });
   return c;
 }
 
-std::vector<Case> negative_cases(quell::shaping::NegativeKind kind, quell::shaping::SolverStart start) {
+std::vector<Case> negative_cases(quell::shaping::NegativeKind kind,
+                                 quell::shaping::SolverStart start) {
   std::vector<Case> c;
   for (double p : {1.0, 1.5, 2.0, 3.0, 4.0})
     for (double z : {0.0, 0.05, 0.1, 0.2})
-      c.push_back([=] { return quell::shaping::solve_negative(kind, 1.0, z, p, 0.05, start).has_value(); });
+      c.push_back(
+          [=] { return quell::shaping::solve_negative(kind, 1.0, z, p, 0.05, start).has_value(); });
   return c;
 }
 
@@ -77,25 +81,42 @@ std::vector<Case> two_mode_cases() {
   std::vector<Case> c;
   for (double r : {1.2, 1.5, 2.0, 2.5})
     for (double z : {0.0, 0.05, 0.1})
-      c.push_back([=] { return quell::shaping::solve_two_mode_direct({1.0, z}, {r, z}, 1).has_value(); });
+      c.push_back([=] {
+        return quell::shaping::solve_two_mode_direct({1.0, z}, {r, z}, 1).has_value();
+      });
   return c;
 }
 
-void BM_Design_ClosedForms(benchmark::State& s) { run_grid(s, closed_form_cases()); }
-void BM_Design_Ei1_Warm(benchmark::State& s) { run_grid(s, ei_cases(1, quell::shaping::SolverStart::kWarm)); }
-void BM_Design_Ei1_Cold(benchmark::State& s) { run_grid(s, ei_cases(1, quell::shaping::SolverStart::kCold)); }
-void BM_Design_Ei3_Warm(benchmark::State& s) { run_grid(s, ei_cases(3, quell::shaping::SolverStart::kWarm)); }
-void BM_Design_Ei3_Cold(benchmark::State& s) { run_grid(s, ei_cases(3, quell::shaping::SolverStart::kCold)); }
+void BM_Design_ClosedForms(benchmark::State& s) {
+  run_grid(s, closed_form_cases());
+}
+void BM_Design_Ei1_Warm(benchmark::State& s) {
+  run_grid(s, ei_cases(1, quell::shaping::SolverStart::kWarm));
+}
+void BM_Design_Ei1_Cold(benchmark::State& s) {
+  run_grid(s, ei_cases(1, quell::shaping::SolverStart::kCold));
+}
+void BM_Design_Ei3_Warm(benchmark::State& s) {
+  run_grid(s, ei_cases(3, quell::shaping::SolverStart::kWarm));
+}
+void BM_Design_Ei3_Cold(benchmark::State& s) {
+  run_grid(s, ei_cases(3, quell::shaping::SolverStart::kCold));
+}
 void BM_Design_NegEi_Warm(benchmark::State& s) {
-  run_grid(s, negative_cases(quell::shaping::NegativeKind::kEi, quell::shaping::SolverStart::kWarm));
+  run_grid(s,
+           negative_cases(quell::shaping::NegativeKind::kEi, quell::shaping::SolverStart::kWarm));
 }
 void BM_Design_NegEi_Cold(benchmark::State& s) {
-  run_grid(s, negative_cases(quell::shaping::NegativeKind::kEi, quell::shaping::SolverStart::kCold));
+  run_grid(s,
+           negative_cases(quell::shaping::NegativeKind::kEi, quell::shaping::SolverStart::kCold));
 }
 void BM_Design_NegZvd_Warm(benchmark::State& s) {
-  run_grid(s, negative_cases(quell::shaping::NegativeKind::kZvd, quell::shaping::SolverStart::kWarm));
+  run_grid(s,
+           negative_cases(quell::shaping::NegativeKind::kZvd, quell::shaping::SolverStart::kWarm));
 }
-void BM_Design_TwoModeZvdDirect(benchmark::State& s) { run_grid(s, two_mode_cases()); }
+void BM_Design_TwoModeZvdDirect(benchmark::State& s) {
+  run_grid(s, two_mode_cases());
+}
 
 BENCHMARK(BM_Design_ClosedForms)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Design_Ei1_Warm)->Unit(benchmark::kMillisecond);
@@ -107,8 +128,13 @@ BENCHMARK(BM_Design_NegEi_Warm)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Design_NegEi_Cold)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Design_TwoModeZvdDirect)->Unit(benchmark::kMillisecond);
 
-const bool r1 = quell::bench::register_ratio({"BM_Design_Ei1_Warm", "BM_Design_Ei1_Cold", "damped EI grid: warm start vs continuation from zeta = 0"});
-const bool r2 = quell::bench::register_ratio({"BM_Design_Ei3_Warm", "BM_Design_Ei3_Cold", "damped 3-hump EI grid: warm vs cold"});
-const bool r3 = quell::bench::register_ratio({"BM_Design_NegEi_Warm", "BM_Design_NegEi_Cold", "negative EI grid: table/guess start vs homotopy in P"});
+const bool r1 =
+    quell::bench::register_ratio({"BM_Design_Ei1_Warm", "BM_Design_Ei1_Cold",
+                                  "damped EI grid: warm start vs continuation from zeta = 0"});
+const bool r2 = quell::bench::register_ratio(
+    {"BM_Design_Ei3_Warm", "BM_Design_Ei3_Cold", "damped 3-hump EI grid: warm vs cold"});
+const bool r3 =
+    quell::bench::register_ratio({"BM_Design_NegEi_Warm", "BM_Design_NegEi_Cold",
+                                  "negative EI grid: table/guess start vs homotopy in P"});
 
 }  // namespace

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <vector>
 
-#include <Eigen/Dense>
 #include <benchmark/benchmark.h>
+#include <Eigen/Dense>
 
 #include "quell/dynamics/simulate.hpp"
 #include "ratio.hpp"
@@ -48,7 +48,8 @@ void BM_Baseline_DenseStateSpace(benchmark::State& state) {
 }
 BENCHMARK(BM_Baseline_DenseStateSpace);
 
-const bool r = quell::bench::register_ratio(
-    {"BM_SimulateTwoModeAxis", "BM_Baseline_DenseStateSpace", "specialised modal stepper vs dense Eigen step"});
+const bool r =
+    quell::bench::register_ratio({"BM_SimulateTwoModeAxis", "BM_Baseline_DenseStateSpace",
+                                  "specialised modal stepper vs dense Eigen step"});
 
 }  // namespace

@@ -55,7 +55,8 @@ void BM_Baseline_PolylineBruteForce(benchmark::State& state) {
 }
 BENCHMARK(BM_Baseline_PolylineBruteForce);
 
-const bool r = quell::bench::register_ratio({"BM_ContourErrorCircle", "BM_Baseline_PolylineBruteForce",
-                                             "exact arc projection vs 1000-point polyline search"});
+const bool r =
+    quell::bench::register_ratio({"BM_ContourErrorCircle", "BM_Baseline_PolylineBruteForce",
+                                  "exact arc projection vs 1000-point polyline search"});
 
 }  // namespace

@@ -19,7 +19,9 @@ bool register_ratio(RatioPair pair) {
   ratio_storage().push_back(std::move(pair));
   return true;
 }
-const std::vector<RatioPair>& ratios() { return ratio_storage(); }
+const std::vector<RatioPair>& ratios() {
+  return ratio_storage();
+}
 
 class RecordingReporter : public benchmark::ConsoleReporter {
  public:
@@ -42,8 +44,8 @@ int main(int argc, char** argv) {
   for (const auto& p : quell::bench::ratios()) {
     const auto a = reporter.times_.find(p.name), b = reporter.times_.find(p.baseline);
     if (a == reporter.times_.end() || b == reporter.times_.end() || b->second <= 0) continue;
-    std::printf("  %-34s / %-34s = %10.4f  (%s)\n", p.name.c_str(), p.baseline.c_str(), a->second / b->second,
-                p.meaning.c_str());
+    std::printf("  %-34s / %-34s = %10.4f  (%s)\n", p.name.c_str(), p.baseline.c_str(),
+                a->second / b->second, p.meaning.c_str());
   }
   benchmark::Shutdown();
   return 0;

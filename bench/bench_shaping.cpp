@@ -34,7 +34,8 @@ void BM_Baseline_DenseFir(benchmark::State& state) {
   // Dense kernel over the shaper's duration at the sample rate.
   const auto taps = static_cast<std::size_t>(std::ceil(s.last_time_s() / u.dt_s)) + 1;
   std::vector<double> h(taps, 0.0);
-  for (const auto& i : s.impulses()) h[static_cast<std::size_t>(std::lround(i.time_s / u.dt_s))] += i.amplitude;
+  for (const auto& i : s.impulses())
+    h[static_cast<std::size_t>(std::lround(i.time_s / u.dt_s))] += i.amplitude;
   std::vector<double> y(u.size() + taps - 1);
   for (auto _ : state) {
     std::fill(y.begin(), y.end(), 0.0);
@@ -68,11 +69,14 @@ void BM_Baseline_EiClosedForm(benchmark::State& state) {
 }
 BENCHMARK(BM_Baseline_EiClosedForm);
 
-const bool r1 = quell::bench::register_ratio(
-    {"BM_ApplyShaperSparse", "BM_Baseline_DenseFir", "sparse exact shaping vs dense rounded FIR (lower is better)"});
-const bool r2 = quell::bench::register_ratio(
-    {"BM_DesignEiSolved", "BM_Baseline_EiClosedForm", "cost of solving damped EI vs the undamped closed form"});
-const bool r3 = quell::bench::register_ratio(
-    {"BM_DesignEi3Solved", "BM_Baseline_EiClosedForm", "cost of solving damped 3-hump EI vs the EI closed form"});
+const bool r1 =
+    quell::bench::register_ratio({"BM_ApplyShaperSparse", "BM_Baseline_DenseFir",
+                                  "sparse exact shaping vs dense rounded FIR (lower is better)"});
+const bool r2 =
+    quell::bench::register_ratio({"BM_DesignEiSolved", "BM_Baseline_EiClosedForm",
+                                  "cost of solving damped EI vs the undamped closed form"});
+const bool r3 =
+    quell::bench::register_ratio({"BM_DesignEi3Solved", "BM_Baseline_EiClosedForm",
+                                  "cost of solving damped 3-hump EI vs the EI closed form"});
 
 }  // namespace

@@ -21,7 +21,8 @@ int main() {
   // 1. A 0.1 m trapezoidal move (v_max 0.25 m/s, a_max 2 m/s^2), sampled at 1 kHz.
   const auto move = profiles::MoveProfile::trapezoidal(0.1, 0.25, 2.0);
   Signal command{0.0, dt, {}};
-  for (double t = 0.0; t < move.duration_s() + 3.0; t += dt) command.values.push_back(move.at(t).position_m);
+  for (double t = 0.0; t < move.duration_s() + 3.0; t += dt)
+    command.values.push_back(move.at(t).position_m);
 
   // 2. The axis: one mode at 2 Hz.
   const dynamics::AxisModel axis{{{f, zeta, 1.0}}, dynamics::ModeForm::kSpringDamper};
@@ -49,12 +50,13 @@ int main() {
     // Compare at the same instant: the ratio is what shaping::residual_vibration predicts
     // (times exp(zeta w t_n), since V is referred to the last impulse).
     const double ratio = residual(shaped) / residual(longer);
-    const double predicted = shaping::residual_vibration(shaper->sequence, f, zeta) *
-                             std::exp(zeta * 2 * 3.141592653589793 * f * shaper->sequence.last_time_s());
+    const double predicted =
+        shaping::residual_vibration(shaper->sequence, f, zeta) *
+        std::exp(zeta * 2 * 3.141592653589793 * f * shaper->sequence.last_time_s());
     std::printf("%-4s (%s, %.3f s): residual %.5f of unshaped, predicted %.5f\n",
                 std::string(shaping::to_string(family)).c_str(),
-                std::string(shaping::to_string(shaper->method)).c_str(), shaper->sequence.duration_s(), ratio,
-                predicted);
+                std::string(shaping::to_string(shaper->method)).c_str(),
+                shaper->sequence.duration_s(), ratio, predicted);
     ok = ok && std::abs(ratio - predicted) < 1e-3;
   }
   return ok ? 0 : 1;

@@ -23,7 +23,8 @@ struct DemoArgs {
   bool json = false;
 };
 
-void write_sensitivity_svg(const std::string& path, const std::vector<evaluation::StudyResult>& results) {
+void write_sensitivity_svg(const std::string& path,
+                           const std::vector<evaluation::StudyResult>& results) {
   // The low-mode (x axis) shaper of each family in the r = 1 circle cases.
   std::vector<io::Series> series;
   for (const auto& r : results) {
@@ -58,21 +59,24 @@ void run_demo(const DemoArgs& a) {
   std::vector<evaluation::StudyResult> results;
   results.reserve(cases.size());
   for (std::size_t i = 0; i < cases.size(); ++i) {
-    std::cerr << "quell demo: [" << i + 1 << "/" << cases.size() << "] " << cases[i].label() << '\n';
+    std::cerr << "quell demo: [" << i + 1 << "/" << cases.size() << "] " << cases[i].label()
+              << '\n';
     results.push_back(value_or_fail(evaluation::run_study_case(cases[i])));
   }
   // Group by shape and ratio for the plots.
   std::map<std::string, std::vector<const evaluation::StudyResult*>> groups;
   std::vector<const evaluation::StudyResult*> all;
   for (const auto& r : results) {
-    groups[std::string(evaluation::to_string(r.study.shape)) + "_r" + format_number(r.study.ratio)].push_back(&r);
+    groups[std::string(evaluation::to_string(r.study.shape)) + "_r" + format_number(r.study.ratio)]
+        .push_back(&r);
     all.push_back(&r);
   }
   std::vector<std::string> files;
   for (const auto& [key, rs] : groups) {
     const auto& c = rs.front()->study;
-    const std::string title = "Unit " + std::string(evaluation::to_string(c.shape)) + ", f1 = 1 Hz, r = " +
-                              format_number(c.ratio) + ", zeta = 0.05, 10 cycles";
+    const std::string title = "Unit " + std::string(evaluation::to_string(c.shape)) +
+                              ", f1 = 1 Hz, r = " + format_number(c.ratio) +
+                              ", zeta = 0.05, 10 cycles";
     write_trajectory_svg((out / (key + ".svg")).string(), title, rs);
     write_contour_error_svg((out / (key + "_error.svg")).string(), title + ": contour error", rs);
     files.push_back(key + ".svg");
@@ -93,10 +97,13 @@ void run_demo(const DemoArgs& a) {
   if (a.json) {
     print_json(doc);
   } else {
-    std::cout << "Trajectory study (report FIGS. 46-59): unit circle and square, 10 cycles per shape,\n"
-                 "f1 = 1 Hz on x, f2 = r f1 on y, zeta = 0.05, per-axis shapers aligned on their centroids,\n"
-                 "contour error = distance to the nearest point of the desired shape over the whole record.\n\n"
-              << study_table(all) << "\nwrote " << files.size() << " files to " << out.string() << ":";
+    std::cout
+        << "Trajectory study (report FIGS. 46-59): unit circle and square, 10 cycles per shape,\n"
+           "f1 = 1 Hz on x, f2 = r f1 on y, zeta = 0.05, per-axis shapers aligned on their "
+           "centroids,\n"
+           "contour error = distance to the nearest point of the desired shape over the whole "
+           "record.\n\n"
+        << study_table(all) << "\nwrote " << files.size() << " files to " << out.string() << ":";
     for (const auto& f : files) std::cout << ' ' << f;
     std::cout << '\n';
   }
@@ -107,8 +114,10 @@ void run_demo(const DemoArgs& a) {
 
 void add_demo_command(CLI::App& app) {
   auto a = std::make_shared<DemoArgs>();
-  auto* cmd = app.add_subcommand("demo", "run the report's trajectory study on its embedded default and write plots");
-  cmd->add_option("--out", a->out, "output folder for the SVG plots and demo.json")->capture_default_str();
+  auto* cmd = app.add_subcommand(
+      "demo", "run the report's trajectory study on its embedded default and write plots");
+  cmd->add_option("--out", a->out, "output folder for the SVG plots and demo.json")
+      ->capture_default_str();
   cmd->add_flag("--json", a->json, "print the results as one quell.demo/1 JSON document");
   cmd->callback([a] { run_demo(*a); });
 }

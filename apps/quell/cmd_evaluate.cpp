@@ -48,12 +48,18 @@ evaluation::StudyCase to_case(const EvaluateArgs& a) {
   c.form = dynamics::parse_mode_form(a.form);
   if (a.shaper != "none") c.shaper = shaping::parse_family(a.shaper);
   c.vtol = a.vtol;
-  if (a.target == "per-axis") c.target = evaluation::ShaperTarget::kPerAxis;
-  else if (a.target == "low-mode") c.target = evaluation::ShaperTarget::kLowMode;
-  else fail_input(kWhere, "--target = '" + a.target + "' is not one of per-axis, low-mode");
-  if (a.align == "centroid") c.alignment = shaping::DelayAlignment::kCentroid;
-  else if (a.align == "none") c.alignment = shaping::DelayAlignment::kNone;
-  else fail_input(kWhere, "--align = '" + a.align + "' is not one of centroid, none");
+  if (a.target == "per-axis")
+    c.target = evaluation::ShaperTarget::kPerAxis;
+  else if (a.target == "low-mode")
+    c.target = evaluation::ShaperTarget::kLowMode;
+  else
+    fail_input(kWhere, "--target = '" + a.target + "' is not one of per-axis, low-mode");
+  if (a.align == "centroid")
+    c.alignment = shaping::DelayAlignment::kCentroid;
+  else if (a.align == "none")
+    c.alignment = shaping::DelayAlignment::kNone;
+  else
+    fail_input(kWhere, "--align = '" + a.align + "' is not one of centroid, none");
   c.servo_rate_hz = a.rate_hz;
   c.settle_s = a.settle_s;
   return c;
@@ -83,25 +89,34 @@ void run_evaluate(const EvaluateArgs& a) {
 
 void add_evaluate_command(CLI::App& app) {
   auto a = std::make_shared<EvaluateArgs>();
-  auto* cmd = app.add_subcommand("evaluate", "trace a circle or square on the two-mode stage and score its contour error");
+  auto* cmd = app.add_subcommand(
+      "evaluate", "trace a circle or square on the two-mode stage and score its contour error");
   cmd->add_option("--shape", a->shape, "circle or square")->capture_default_str();
   cmd->add_option("--size", a->size_m, "circle radius or square side, m")->capture_default_str();
-  cmd->add_option("--cycles", a->cycles, "low-mode periods per traversal (sets the speed)")->capture_default_str();
-  cmd->add_option("--departure-deg", a->departure_deg, "start direction relative to the x (low-mode) axis, degrees")
+  cmd->add_option("--cycles", a->cycles, "low-mode periods per traversal (sets the speed)")
+      ->capture_default_str();
+  cmd->add_option("--departure-deg", a->departure_deg,
+                  "start direction relative to the x (low-mode) axis, degrees")
       ->capture_default_str();
   cmd->add_option("--f1", a->f1_hz, "low-mode frequency (x axis), Hz")->capture_default_str();
   cmd->add_option("--ratio", a->ratio, "f2 / f1 (y axis mode)")->capture_default_str();
   cmd->add_option("--zeta", a->zeta, "damping ratio of both modes")->capture_default_str();
-  cmd->add_option("--form", a->form, "mode transfer function: spring-damper or spring")->capture_default_str();
-  cmd->add_option("--shaper", a->shaper, "none, zv, zvd, zvdd, zvddd, mzv, ei, ei2, ei3")->capture_default_str();
+  cmd->add_option("--form", a->form, "mode transfer function: spring-damper or spring")
+      ->capture_default_str();
+  cmd->add_option("--shaper", a->shaper, "none, zv, zvd, zvdd, zvddd, mzv, ei, ei2, ei3")
+      ->capture_default_str();
   cmd->add_option("--vtol", a->vtol, "EI vibration limit (fraction)")->capture_default_str();
-  cmd->add_option("--target", a->target, "per-axis (each axis its own mode) or low-mode")->capture_default_str();
-  cmd->add_option("--align", a->align, "centroid (equal axis delays) or none")->capture_default_str();
+  cmd->add_option("--target", a->target, "per-axis (each axis its own mode) or low-mode")
+      ->capture_default_str();
+  cmd->add_option("--align", a->align, "centroid (equal axis delays) or none")
+      ->capture_default_str();
   cmd->add_option("--rate", a->rate_hz, "servo (sample) rate, Hz")->capture_default_str();
-  cmd->add_option("--settle", a->settle_s, "simulated time after the command rests, s (default 3/f1)");
+  cmd->add_option("--settle", a->settle_s,
+                  "simulated time after the command rests, s (default 3/f1)");
   cmd->add_flag("--json", a->json, "print a quell.evaluation/1 JSON document");
   cmd->add_option("--svg", a->svg, "write the response over the desired shape to this SVG file");
-  cmd->add_option("--csv", a->csv, "write command, response and contour error samples to this CSV file");
+  cmd->add_option("--csv", a->csv,
+                  "write command, response and contour error samples to this CSV file");
   cmd->callback([a] { run_evaluate(*a); });
 }
 

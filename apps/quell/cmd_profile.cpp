@@ -27,14 +27,15 @@ struct ProfileArgs {
 
 void run_profile(const ProfileArgs& a) {
   const profiles::ProfileKind kind = profiles::parse_profile_kind(a.kind);
-  const profiles::MoveProfile p = profiles::MoveProfile::make(kind, a.distance_m, {a.v_max, a.a_max, a.jerk});
+  const profiles::MoveProfile p =
+      profiles::MoveProfile::make(kind, a.distance_m, {a.v_max, a.a_max, a.jerk});
   nlohmann::ordered_json doc{{"schema", "quell.profile/1"},
-                     {"kind", std::string(profiles::to_string(kind))},
-                     {"distance_m", p.distance_m()},
-                     {"duration_s", p.duration_s()},
-                     {"move_case", std::string(profiles::to_string(p.move_case()))},
-                     {"peak_velocity_m_s", p.peak_velocity_m_s()},
-                     {"peak_acceleration_m_s2", p.peak_acceleration_m_s2()}};
+                             {"kind", std::string(profiles::to_string(kind))},
+                             {"distance_m", p.distance_m()},
+                             {"duration_s", p.duration_s()},
+                             {"move_case", std::string(profiles::to_string(p.move_case()))},
+                             {"peak_velocity_m_s", p.peak_velocity_m_s()},
+                             {"peak_acceleration_m_s2", p.peak_acceleration_m_s2()}};
   if (p.jerk_m_s3()) doc["jerk_m_s3"] = *p.jerk_m_s3();
   nlohmann::ordered_json events = nlohmann::ordered_json::object();
   for (const auto& e : p.event_times()) events[std::string(e.name) + "_s"] = e.time_s;
@@ -72,8 +73,9 @@ void run_profile(const ProfileArgs& a) {
     print_json(doc);
     return;
   }
-  std::cout << a.kind << " move of " << format_number(p.distance_m()) << " m: " << format_number(p.duration_s())
-            << " s (" << profiles::to_string(p.move_case()) << "), peak velocity "
+  std::cout << a.kind << " move of " << format_number(p.distance_m())
+            << " m: " << format_number(p.duration_s()) << " s ("
+            << profiles::to_string(p.move_case()) << "), peak velocity "
             << format_number(p.peak_velocity_m_s()) << " m/s, peak acceleration "
             << format_number(p.peak_acceleration_m_s2()) << " m/s^2\n";
   if (doc.contains("metrics")) std::cout << "metrics " << doc["metrics"].dump() << '\n';
@@ -83,7 +85,8 @@ void run_profile(const ProfileArgs& a) {
 
 void add_profile_command(CLI::App& app) {
   auto a = std::make_shared<ProfileArgs>();
-  auto* cmd = app.add_subcommand("profile", "a trapezoidal, S-curve or parabolic rest-to-rest move and its metrics");
+  auto* cmd = app.add_subcommand(
+      "profile", "a trapezoidal, S-curve or parabolic rest-to-rest move and its metrics");
   cmd->add_option("kind", a->kind, "trapezoidal, scurve or parabolic")->required();
   cmd->add_option("--distance", a->distance_m, "move distance, m (> 0)")->required();
   cmd->add_option("--vmax", a->v_max, "velocity limit, m/s (> 0)")->required();

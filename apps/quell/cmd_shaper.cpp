@@ -38,7 +38,9 @@ shaping::LowPass parse_lowpass(const std::string& text, std::optional<double> ra
   const auto a = text.find(':'), b = text.find(':', a == std::string::npos ? a : a + 1);
   if (a == std::string::npos || b == std::string::npos)
     fail_input("quell shaper design", "--lowpass = '" + text + "' must be PASS_HZ:STOP_HZ:TAPS");
-  if (!rate) fail_input("quell shaper design", "--lowpass needs --lowpass-rate HZ (the filter's sample rate)");
+  if (!rate)
+    fail_input("quell shaper design",
+               "--lowpass needs --lowpass-rate HZ (the filter's sample rate)");
   double pass = 0, stop = 0;
   int taps = 0;
   try {
@@ -47,7 +49,8 @@ shaping::LowPass parse_lowpass(const std::string& text, std::optional<double> ra
     stop = std::stod(text.substr(a + 1, b - a - 1));
     taps = std::stoi(text.substr(b + 1));
   } catch (const std::exception&) {
-    fail_input("quell shaper design", "--lowpass = '" + text + "' must be PASS_HZ:STOP_HZ:TAPS with numbers");
+    fail_input("quell shaper design",
+               "--lowpass = '" + text + "' must be PASS_HZ:STOP_HZ:TAPS with numbers");
   }
   return shaping::design_lowpass(pass, stop, taps, *rate);
 }
@@ -87,25 +90,29 @@ void run_design(const DesignArgs& a) {
       alone = std::max(alone, std::abs(shaping::frequency_response(s.sequence, f)));
       with = std::max(with, std::abs(shaping::frequency_response(series, f)));
     }
-    doc["lowpass"] = {{"pass_hz", lp->pass_hz},
-                      {"stop_hz", lp->stop_hz},
-                      {"sample_rate_hz", lp->sample_rate_hz},
-                      {"taps", taps},
-                      {"added_delay_s", lp->delay_s},
-                      {"series_duration_s", series.duration_s()},
-                      {"stop_band_max_gain_shaper", alone},
-                      {"stop_band_max_gain_series", with},
-                      {"note", "apply the filter in series with the shaper (not convolved) to save run-time work"}};
+    doc["lowpass"] = {
+        {"pass_hz", lp->pass_hz},
+        {"stop_hz", lp->stop_hz},
+        {"sample_rate_hz", lp->sample_rate_hz},
+        {"taps", taps},
+        {"added_delay_s", lp->delay_s},
+        {"series_duration_s", series.duration_s()},
+        {"stop_band_max_gain_shaper", alone},
+        {"stop_band_max_gain_series", with},
+        {"note",
+         "apply the filter in series with the shaper (not convolved) to save run-time work"}};
   }
   if (a.svg) {
     // High-mode sensitivity of the shaper (and of the series with the low-pass), FIGS. 16, 20, 22.
     const double top = a.svg_max_hz > 0 ? a.svg_max_hz
-                       : lp ? 0.5 * lp->sample_rate_hz : 10.0 * s.modes.front().frequency_hz;
+                       : lp             ? 0.5 * lp->sample_rate_hz
+                                        : 10.0 * s.modes.front().frequency_hz;
     require_positive("quell shaper design", "--svg-max-hz", top, "Hz");
     std::vector<io::Series> series(lp ? 2 : 1);
     series[0].label = std::string(shaping::to_string(s.family));
     if (lp) series[1].label = series[0].label + " + low-pass";
-    const shaping::ImpulseSequence with = lp ? shaping::convolve(s.sequence, lp->filter) : s.sequence;
+    const shaping::ImpulseSequence with =
+        lp ? shaping::convolve(s.sequence, lp->filter) : s.sequence;
     for (int k = 1; k <= 2000; ++k) {
       const double f = top * k / 2000.0;
       series[0].x.push_back(f);
@@ -127,20 +134,25 @@ void run_design(const DesignArgs& a) {
     return;
   }
   std::cout << shaping::to_string(s.family) << " shaper for";
-  for (const auto& m : s.modes) std::cout << ' ' << format_number(m.frequency_hz) << " Hz (zeta " << format_number(m.zeta) << ')';
+  for (const auto& m : s.modes)
+    std::cout << ' ' << format_number(m.frequency_hz) << " Hz (zeta " << format_number(m.zeta)
+              << ')';
   if (shaping::uses_vtol(family)) std::cout << ", V " << format_number(spec.vtol);
   if (shaping::uses_peak(family)) std::cout << ", P " << format_number(spec.peak);
   std::cout << " (" << shaping::to_string(s.method) << ")\n";
   std::cout << "  time_s        amplitude\n";
   for (const auto& i : s.sequence.impulses())
-    std::cout << "  " << std::left << std::setw(14) << format_number(i.time_s) << format_number(i.amplitude) << '\n';
+    std::cout << "  " << std::left << std::setw(14) << format_number(i.time_s)
+              << format_number(i.amplitude) << '\n';
   std::cout << "duration_s " << format_number(s.sequence.duration_s()) << '\n';
 }
 
 shaping::ImpulseSequence read_sequence(const AnalyzeArgs& a) {
-  if (a.impulses && a.from) fail_input("quell shaper analyze", "give either --impulses or --from, not both");
+  if (a.impulses && a.from)
+    fail_input("quell shaper analyze", "give either --impulses or --from, not both");
   if (a.impulses) return io::parse_impulse_list(*a.impulses);
-  if (!a.from) fail_input("quell shaper analyze", "--impulses \"t1:a1,...\" or --from FILE|- is required");
+  if (!a.from)
+    fail_input("quell shaper analyze", "--impulses \"t1:a1,...\" or --from FILE|- is required");
   std::string text;
   if (*a.from == "-") {
     std::ostringstream ss;
@@ -168,15 +180,13 @@ void run_analyze(const AnalyzeArgs& a) {
   const double f = modes[0].first, zeta = modes[0].second;
   const double residual = shaping::residual_vibration(seq, f, zeta);
   const auto band = shaping::insensitivity(seq, f, zeta, a.level);
-  nlohmann::ordered_json doc{{"schema", io::kAnalysisSchema},
-                     {"frequency_hz", f},
-                     {"zeta", zeta},
-                     {"residual", residual},
-                     {"gain", seq.gain()},
-                     {"duration_s", seq.duration_s()},
-                     {"centroid_s", seq.centroid_s()}};
+  nlohmann::ordered_json doc{
+      {"schema", io::kAnalysisSchema}, {"frequency_hz", f},  {"zeta", zeta},
+      {"residual", residual},          {"gain", seq.gain()}, {"duration_s", seq.duration_s()},
+      {"centroid_s", seq.centroid_s()}};
   if (band) {
-    doc["insensitivity"] = {{"level", band->level}, {"low", band->low}, {"high", band->high}, {"width", band->width}};
+    doc["insensitivity"] = {
+        {"level", band->level}, {"low", band->low}, {"high", band->high}, {"width", band->width}};
   } else {
     doc["insensitivity"] = nullptr;
     doc["insensitivity_reason"] = band.error().reason;
@@ -185,9 +195,11 @@ void run_analyze(const AnalyzeArgs& a) {
   nlohmann::ordered_json per_mode = nlohmann::ordered_json::array();
   for (const auto& [fm, zm] : modes) {
     const auto b = shaping::insensitivity(seq, fm, zm, a.level);
-    nlohmann::ordered_json m{{"frequency_hz", fm}, {"zeta", zm}, {"residual", shaping::residual_vibration(seq, fm, zm)}};
+    nlohmann::ordered_json m{
+        {"frequency_hz", fm}, {"zeta", zm}, {"residual", shaping::residual_vibration(seq, fm, zm)}};
     if (b) {
-      m["insensitivity"] = {{"level", b->level}, {"low", b->low}, {"high", b->high}, {"width", b->width}};
+      m["insensitivity"] = {
+          {"level", b->level}, {"low", b->low}, {"high", b->high}, {"width", b->width}};
     } else {
       m["insensitivity"] = nullptr;
     }
@@ -197,14 +209,19 @@ void run_analyze(const AnalyzeArgs& a) {
   const shaping::VectorDiagram vd = shaping::vector_diagram(seq, f, zeta);
   nlohmann::ordered_json vectors = nlohmann::ordered_json::array();
   for (const auto& v : vd.vectors)
-    vectors.push_back({{"time_s", v.time_s}, {"amplitude", v.amplitude}, {"angle_rad", v.angle_rad},
+    vectors.push_back({{"time_s", v.time_s},
+                       {"amplitude", v.amplitude},
+                       {"angle_rad", v.angle_rad},
                        {"effective_amplitude", v.effective_amplitude}});
-  doc["vector_diagram"] = {{"vectors", vectors}, {"resultant_x", vd.resultant_x}, {"resultant_y", vd.resultant_y}};
+  doc["vector_diagram"] = {
+      {"vectors", vectors}, {"resultant_x", vd.resultant_x}, {"resultant_y", vd.resultant_y}};
   if (a.svg) {
-    require_in_range("quell shaper analyze", "--curve-low", a.curve_low, 0.0, true, a.curve_high, false);
+    require_in_range("quell shaper analyze", "--curve-low", a.curve_low, 0.0, true, a.curve_high,
+                     false);
     require_count_at_least("quell shaper analyze", "--curve-points", a.curve_points, 2);
     const double lo = std::max(a.curve_low, 1e-3);
-    const auto curve = shaping::sensitivity_curve(seq, zeta, lo * f, a.curve_high * f, a.curve_points);
+    const auto curve =
+        shaping::sensitivity_curve(seq, zeta, lo * f, a.curve_high * f, a.curve_points);
     io::Series s;
     s.label = "shaper";
     for (const auto& p : curve) {
@@ -225,58 +242,78 @@ void run_analyze(const AnalyzeArgs& a) {
   }
   for (const auto& m : per_mode)
     std::cout << "residual at " << format_number(m["frequency_hz"].get<double>()) << " Hz, zeta "
-              << format_number(m["zeta"].get<double>()) << ": " << format_number(m["residual"].get<double>()) << '\n';
+              << format_number(m["zeta"].get<double>()) << ": "
+              << format_number(m["residual"].get<double>()) << '\n';
   if (band)
-    std::cout << "insensitivity at " << format_number(a.level) << ": " << format_number(band->width) << " ("
-              << format_number(band->low) << " to " << format_number(band->high) << ")\n";
+    std::cout << "insensitivity at " << format_number(a.level) << ": " << format_number(band->width)
+              << " (" << format_number(band->low) << " to " << format_number(band->high) << ")\n";
   else
-    std::cout << "insensitivity at " << format_number(a.level) << ": none (" << band.error().reason << ")\n";
+    std::cout << "insensitivity at " << format_number(a.level) << ": none (" << band.error().reason
+              << ")\n";
 }
 
 }  // namespace
 
 void add_shaper_commands(CLI::App& app) {
-  auto* shaper = app.add_subcommand("shaper", "design and analyse input shapers (impulse sequences)");
+  auto* shaper =
+      app.add_subcommand("shaper", "design and analyse input shapers (impulse sequences)");
   shaper->require_subcommand(1);
 
   auto d = std::make_shared<DesignArgs>();
   auto* design = shaper->add_subcommand("design", "design a shaper of a family for one mode");
-  design->add_option("family", d->family,
-                     "zv, zvd, zvdd, zvddd, mzv (positive, closed form); ei, ei2, ei3 (extra-insensitive; "
-                     "ei --humps Q for any Q); negzv, negzvd, negei (negative, --peak P); umzv (unity "
-                     "magnitude [1, -1, 1])")
+  design
+      ->add_option(
+          "family", d->family,
+          "zv, zvd, zvdd, zvddd, mzv (positive, closed form); ei, ei2, ei3 (extra-insensitive; "
+          "ei --humps Q for any Q); negzv, negzvd, negei (negative, --peak P); umzv (unity "
+          "magnitude [1, -1, 1])")
       ->required();
   d->mode.add_to(*design);
   design->add_option("--vtol", d->vtol, "vibration limit of the EI families (fraction, 0 < V < 1)")
       ->capture_default_str();
-  design->add_option("--peak", d->peak,
-                     "peak partial sum P of the negative families (report Eq. 2; negzv needs P >= 0.5)")
+  design
+      ->add_option(
+          "--peak", d->peak,
+          "peak partial sum P of the negative families (report Eq. 2; negzv needs P >= 0.5)")
       ->capture_default_str();
   design->add_option("--humps", d->humps, "number of humps Q of the ei family (1..12)");
-  design->add_option("--multi", d->multi,
-                     "several modes: convolve (per-mode shapers convolved) or direct (zv, zvd: all modes "
-                     "solved together, two modes)")
+  design
+      ->add_option(
+          "--multi", d->multi,
+          "several modes: convolve (per-mode shapers convolved) or direct (zv, zvd: all modes "
+          "solved together, two modes)")
       ->capture_default_str();
-  design->add_option("--lowpass", d->lowpass,
-                     "FIR low-pass in series, PASS_HZ:STOP_HZ:TAPS (least-squares linear phase); reports its "
-                     "delay and stop-band gain");
-  design->add_option("--lowpass-rate", d->lowpass_rate_hz, "sample rate of the low-pass filter, Hz");
-  design->add_option("--svg", d->svg, "write the high-mode sensitivity curve (|S|, undamped) to this SVG file");
-  design->add_option("--svg-max-hz", d->svg_max_hz, "highest frequency of that curve, Hz (default 10 x the mode)");
-  design->add_flag("--json", d->json, "print a quell.shaper/1 JSON document (with constraint checks)");
+  design->add_option(
+      "--lowpass", d->lowpass,
+      "FIR low-pass in series, PASS_HZ:STOP_HZ:TAPS (least-squares linear phase); reports its "
+      "delay and stop-band gain");
+  design->add_option("--lowpass-rate", d->lowpass_rate_hz,
+                     "sample rate of the low-pass filter, Hz");
+  design->add_option("--svg", d->svg,
+                     "write the high-mode sensitivity curve (|S|, undamped) to this SVG file");
+  design->add_option("--svg-max-hz", d->svg_max_hz,
+                     "highest frequency of that curve, Hz (default 10 x the mode)");
+  design->add_flag("--json", d->json,
+                   "print a quell.shaper/1 JSON document (with constraint checks)");
   design->callback([d] { run_design(*d); });
 
   auto a = std::make_shared<AnalyzeArgs>();
-  auto* analyze = shaper->add_subcommand("analyze", "residual vibration, insensitivity and vector diagram of a sequence");
+  auto* analyze = shaper->add_subcommand(
+      "analyze", "residual vibration, insensitivity and vector diagram of a sequence");
   analyze->add_option("--impulses", a->impulses, "impulses as \"t1:a1,t2:a2,...\" (s:amplitude)");
-  analyze->add_option("--from", a->from, "read a quell.shaper/1 JSON document from FILE, or - for stdin");
+  analyze->add_option("--from", a->from,
+                      "read a quell.shaper/1 JSON document from FILE, or - for stdin");
   a->mode.add_to(*analyze);
-  analyze->add_option("--level", a->level, "vibration level for the insensitivity (fraction)")->capture_default_str();
+  analyze->add_option("--level", a->level, "vibration level for the insensitivity (fraction)")
+      ->capture_default_str();
   analyze->add_flag("--json", a->json, "print a quell.analysis/1 JSON document");
   analyze->add_option("--svg", a->svg, "write the sensitivity curve to this SVG file");
-  analyze->add_option("--curve-low", a->curve_low, "lowest frequency ratio of the curve")->capture_default_str();
-  analyze->add_option("--curve-high", a->curve_high, "highest frequency ratio of the curve")->capture_default_str();
-  analyze->add_option("--curve-points", a->curve_points, "points on the curve")->capture_default_str();
+  analyze->add_option("--curve-low", a->curve_low, "lowest frequency ratio of the curve")
+      ->capture_default_str();
+  analyze->add_option("--curve-high", a->curve_high, "highest frequency ratio of the curve")
+      ->capture_default_str();
+  analyze->add_option("--curve-points", a->curve_points, "points on the curve")
+      ->capture_default_str();
   analyze->callback([a] { run_analyze(*a); });
 }
 

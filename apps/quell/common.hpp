@@ -27,7 +27,9 @@ T value_or_fail(Expected<T> e) {
   return std::move(*e);
 }
 
-inline void print_json(const nlohmann::ordered_json& doc) { std::cout << doc.dump(2) << '\n'; }
+inline void print_json(const nlohmann::ordered_json& doc) {
+  std::cout << doc.dump(2) << '\n';
+}
 
 /// Mode options shared by several commands: --freq or --damped-freq (repeatable, one per
 /// mode), and --zeta (once for all modes, or once per mode).

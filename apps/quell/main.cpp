@@ -6,19 +6,21 @@
 #include <stdexcept>
 
 #include "common.hpp"
-#include "quell/core/validate.hpp"
 #include "quell/core/units.hpp"
+#include "quell/core/validate.hpp"
 
 namespace quell::cli {
 
 void ModeOptions::add_to(CLI::App& app) {
-  auto* f = app.add_option("--freq", freq_hz,
-                           "undamped natural frequency of a mode, Hz (> 0); repeat for several modes");
+  auto* f =
+      app.add_option("--freq", freq_hz,
+                     "undamped natural frequency of a mode, Hz (> 0); repeat for several modes");
   auto* fd = app.add_option("--damped-freq", damped_freq_hz,
                             "damped (ringing) frequency of a mode, Hz; converted with its --zeta");
   f->excludes(fd);
   fd->excludes(f);
-  app.add_option("--zeta", zeta, "damping ratio in [0, 1): once for all modes or once per mode (default 0)");
+  app.add_option("--zeta", zeta,
+                 "damping ratio in [0, 1): once for all modes or once per mode (default 0)");
 }
 
 std::vector<std::pair<double, double>> ModeOptions::modes() const {
@@ -26,7 +28,8 @@ std::vector<std::pair<double, double>> ModeOptions::modes() const {
   const std::vector<double>& f = damped ? damped_freq_hz : freq_hz;
   if (f.empty()) fail_input("quell", "--freq HZ (undamped) or --damped-freq HZ is required");
   if (!(zeta.empty() || zeta.size() == 1 || zeta.size() == f.size()))
-    fail_input("quell", "--zeta is given " + std::to_string(zeta.size()) + " times for " + std::to_string(f.size()) +
+    fail_input("quell", "--zeta is given " + std::to_string(zeta.size()) + " times for " +
+                            std::to_string(f.size()) +
                             " modes; give it once for all modes or once per mode");
   std::vector<std::pair<double, double>> out;
   for (std::size_t i = 0; i < f.size(); ++i) {
@@ -44,18 +47,22 @@ std::vector<std::pair<double, double>> ModeOptions::modes() const {
 
 double ModeOptions::frequency_hz() const {
   const auto m = modes();
-  if (m.size() != 1) fail_input("quell", "this command takes one mode; " + std::to_string(m.size()) + " were given");
+  if (m.size() != 1)
+    fail_input("quell", "this command takes one mode; " + std::to_string(m.size()) + " were given");
   return m[0].first;
 }
 
-double ModeOptions::zeta_of_first() const { return modes()[0].second; }
+double ModeOptions::zeta_of_first() const {
+  return modes()[0].second;
+}
 
 }  // namespace quell::cli
 
 int main(int argc, char** argv) {
   using namespace quell::cli;
-  CLI::App app{"quell: plan, time, input-shape and simulate vibration-free machine motion.\n"
-               "Exit codes: 0 ok, 1 no solution, 2 bad input."};
+  CLI::App app{
+      "quell: plan, time, input-shape and simulate vibration-free machine motion.\n"
+      "Exit codes: 0 ok, 1 no solution, 2 bad input."};
   app.require_subcommand(1);
   app.set_version_flag("--version", "quell 0.1.0");
   add_shaper_commands(app);

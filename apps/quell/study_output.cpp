@@ -39,7 +39,8 @@ nlohmann::ordered_json study_result_json(const evaluation::StudyResult& r) {
       {"ratio", c.ratio},
       {"zeta", c.zeta},
       {"mode_form", std::string(dynamics::to_string(c.form))},
-      {"timing", c.profiled ? std::string(profiles::to_string(c.profiled->kind)) : std::string("constant_speed")},
+      {"timing", c.profiled ? std::string(profiles::to_string(c.profiled->kind))
+                            : std::string("constant_speed")},
       {"shaper", shaper_name(c)},
       {"shaper_method", r.shaper_method},
       {"target", c.target == evaluation::ShaperTarget::kPerAxis ? "per_axis" : "low_mode"},
@@ -49,18 +50,19 @@ nlohmann::ordered_json study_result_json(const evaluation::StudyResult& r) {
   if (c.shaper && shaping::uses_vtol(*c.shaper)) conditions["vtol"] = c.vtol;
   nlohmann::ordered_json shapers = nlohmann::ordered_json::array();
   for (const auto& s : r.shapers) shapers.push_back(io::sequence_to_json(s)["impulses"]);
-  nlohmann::ordered_json doc{{"label", c.label()},
-                     {"conditions", conditions},
-                     {"shapers_per_axis", shapers},
-                     {"traversal_s", r.traversal_s},
-                     {"rest_s", r.rest_s},
-                     {"contour_error_m",
-                      {{"max", r.contour.max_m},
-                       {"mean", r.contour.mean_m},
-                       {"rms", r.contour.rms_m},
-                       {"p99", r.contour.p99_m},
-                       {"samples", r.contour.samples}}},
-                     {"residual_m", {{"max", r.residual.max_m}, {"per_axis_max", r.residual.per_axis_max_m}}}};
+  nlohmann::ordered_json doc{
+      {"label", c.label()},
+      {"conditions", conditions},
+      {"shapers_per_axis", shapers},
+      {"traversal_s", r.traversal_s},
+      {"rest_s", r.rest_s},
+      {"contour_error_m",
+       {{"max", r.contour.max_m},
+        {"mean", r.contour.mean_m},
+        {"rms", r.contour.rms_m},
+        {"p99", r.contour.p99_m},
+        {"samples", r.contour.samples}}},
+      {"residual_m", {{"max", r.residual.max_m}, {"per_axis_max", r.residual.per_axis_max_m}}}};
   if (r.circle) {
     doc["circle_m"] = {{"radius_envelope", r.circle->radius_envelope_m},
                        {"r_min", r.circle->r_min_m},
@@ -132,18 +134,20 @@ void write_contour_error_svg(const std::string& path, const std::string& title,
 std::string study_table(const std::vector<const evaluation::StudyResult*>& results) {
   std::ostringstream os;
   char line[256];
-  std::snprintf(line, sizeof line, "%-8s %5s %-9s %-11s %10s %10s %10s %10s %11s %11s\n", "shape", "r", "shaper",
-                "method", "max_mm", "mean_mm", "rms_mm", "p99_mm", "envelope_mm", "residual_mm");
+  std::snprintf(line, sizeof line, "%-8s %5s %-9s %-11s %10s %10s %10s %10s %11s %11s\n", "shape",
+                "r", "shaper", "method", "max_mm", "mean_mm", "rms_mm", "p99_mm", "envelope_mm",
+                "residual_mm");
   os << line;
   for (const auto* r : results) {
     const auto& c = r->study;
     char envelope[32] = "-";
-    if (r->circle) std::snprintf(envelope, sizeof envelope, "%.3f", r->circle->radius_envelope_m * 1e3);
-    std::snprintf(line, sizeof line, "%-8s %5.2f %-9s %-11s %10.3f %10.3f %10.3f %10.3f %11s %11.3f\n",
-                  std::string(evaluation::to_string(c.shape)).c_str(), c.ratio, shaper_name(c).c_str(),
-                  r->shaper_method.c_str(), r->contour.max_m * 1e3, r->contour.mean_m * 1e3,
-                  r->contour.rms_m * 1e3, r->contour.p99_m * 1e3,
-                  envelope, r->residual.max_m * 1e3);
+    if (r->circle)
+      std::snprintf(envelope, sizeof envelope, "%.3f", r->circle->radius_envelope_m * 1e3);
+    std::snprintf(
+        line, sizeof line, "%-8s %5.2f %-9s %-11s %10.3f %10.3f %10.3f %10.3f %11s %11.3f\n",
+        std::string(evaluation::to_string(c.shape)).c_str(), c.ratio, shaper_name(c).c_str(),
+        r->shaper_method.c_str(), r->contour.max_m * 1e3, r->contour.mean_m * 1e3,
+        r->contour.rms_m * 1e3, r->contour.p99_m * 1e3, envelope, r->residual.max_m * 1e3);
     os << line;
   }
   return os.str();

@@ -33,7 +33,9 @@ void Signal::validate(std::string_view where, std::string_view name) const {
                             " must be finite");
 }
 
-Signal Trajectory::axis(std::size_t a) const { return Signal{t0_s, dt_s, axes.at(a)}; }
+Signal Trajectory::axis(std::size_t a) const {
+  return Signal{t0_s, dt_s, axes.at(a)};
+}
 
 void Trajectory::validate(std::string_view where, std::string_view name) const {
   const std::string n(name);

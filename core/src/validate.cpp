@@ -71,8 +71,8 @@ void require_damping(std::string_view where, std::string_view name, double zeta)
 void require_count_at_least(std::string_view where, std::string_view name, std::size_t value,
                             std::size_t minimum) {
   if (value < minimum)
-    fail_input(where, std::string(name) + " = " + std::to_string(value) + " must be >= " +
-                          std::to_string(minimum));
+    fail_input(where, std::string(name) + " = " + std::to_string(value) +
+                          " must be >= " + std::to_string(minimum));
 }
 
 }  // namespace quell

@@ -31,9 +31,14 @@ AxisSimulator::AxisSimulator(const AxisModel& model, double dt_s) {
     aug(1, 2) = 1.0;
     aug(2, 3) = 1.0;
     const Eigen::Matrix4d e = (aug * dt_s).exp();
-    m.p11 = e(0, 0); m.p12 = e(0, 1); m.p21 = e(1, 0); m.p22 = e(1, 1);
-    m.g1 = e(0, 2); m.g2 = e(1, 2);
-    m.h1 = e(0, 3) / dt_s; m.h2 = e(1, 3) / dt_s;  // multiplies the increment du over the step
+    m.p11 = e(0, 0);
+    m.p12 = e(0, 1);
+    m.p21 = e(1, 0);
+    m.p22 = e(1, 1);
+    m.g1 = e(0, 2);
+    m.g2 = e(1, 2);
+    m.h1 = e(0, 3) / dt_s;
+    m.h2 = e(1, 3) / dt_s;  // multiplies the increment du over the step
     modes_.push_back(m);
   }
   reset(0.0);

@@ -19,7 +19,9 @@ void check_xy(const char* where, const Trajectory& response) {
                           " axes; contour error needs x and y");
 }
 
-bool in_window(const Window& w, double t) { return t >= w.start_s && t <= w.end_s; }
+bool in_window(const Window& w, double t) {
+  return t >= w.start_s && t <= w.end_s;
+}
 
 }  // namespace
 

@@ -68,7 +68,8 @@ Expected<StudyResult> run_study_case(const StudyCase& c) {
       shapers.emplace_back();
       continue;
     }
-    const auto& mode = (c.target == ShaperTarget::kLowMode ? stage.axes[0] : stage.axes[a]).modes[0];
+    const auto& mode =
+        (c.target == ShaperTarget::kLowMode ? stage.axes[0] : stage.axes[a]).modes[0];
     shaping::ShaperSpec spec;
     spec.mode = {mode.frequency_hz, mode.zeta};
     spec.vtol = c.vtol;

@@ -18,7 +18,9 @@ void require_sweep(std::string_view where, double sweep_rad) {
 
 namespace {
 
-double cross(const Point& a, const Point& b) { return a.x() * b.y() - a.y() * b.x(); }
+double cross(const Point& a, const Point& b) {
+  return a.x() * b.y() - a.y() * b.x();
+}
 
 void extend(BoundingBox& box, const Point& p) {
   box.min = box.min.cwiseMin(p);

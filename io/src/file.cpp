@@ -24,7 +24,9 @@ std::string quoted(const std::filesystem::path& p) {
   return s;
 }
 
-std::string os_reason(int err) { return std::generic_category().message(err); }
+std::string os_reason(int err) {
+  return std::generic_category().message(err);
+}
 
 [[noreturn]] void fail_os(std::string_view where, const std::string& what) {
   throw std::runtime_error(std::string(where) + ": " + what);

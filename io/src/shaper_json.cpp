@@ -24,7 +24,8 @@ nlohmann::ordered_json shaper_to_json(const shaping::Shaper& shaper) {
   doc["family"] = std::string(shaping::to_string(shaper.family));
   doc["method"] = std::string(shaping::to_string(shaper.method));
   nlohmann::ordered_json modes = nlohmann::ordered_json::array();
-  for (const auto& m : shaper.modes.empty() ? std::vector<shaping::Mode>{shaper.spec.mode} : shaper.modes)
+  for (const auto& m :
+       shaper.modes.empty() ? std::vector<shaping::Mode>{shaper.spec.mode} : shaper.modes)
     modes.push_back({{"frequency_hz", m.frequency_hz}, {"zeta", m.zeta}});
   doc["modes"] = modes;
   if (shaping::uses_vtol(shaper.family)) doc["vtol"] = shaper.spec.vtol;
@@ -32,7 +33,8 @@ nlohmann::ordered_json shaper_to_json(const shaping::Shaper& shaper) {
   if (shaper.spec.humps) doc["humps"] = *shaper.spec.humps;
   nlohmann::ordered_json checks = nlohmann::ordered_json::array();
   for (const auto& c : shaper.checks)
-    checks.push_back({{"name", c.name}, {"value", c.value}, {"target", c.target}, {"residual", c.residual}});
+    checks.push_back(
+        {{"name", c.name}, {"value", c.value}, {"target", c.target}, {"residual", c.residual}});
   doc["constraints"] = checks;
   return doc;
 }
@@ -41,8 +43,10 @@ shaping::ImpulseSequence sequence_from_json(const nlohmann::ordered_json& doc) {
   constexpr const char* kWhere = "io::sequence_from_json";
   if (!doc.is_object()) fail_input(kWhere, "document is not a JSON object");
   if (!doc.contains("schema") || doc["schema"] != kShaperSchema)
-    fail_input(kWhere, "schema = " + (doc.contains("schema") ? doc["schema"].dump() : std::string("(missing)")) +
-                           " must be \"quell.shaper/1\"");
+    fail_input(
+        kWhere,
+        "schema = " + (doc.contains("schema") ? doc["schema"].dump() : std::string("(missing)")) +
+            " must be \"quell.shaper/1\"");
   if (!doc.contains("impulses") || !doc["impulses"].is_array())
     fail_input(kWhere, "impulses must be an array of {time_s, amplitude}");
   std::vector<shaping::Impulse> imps;
@@ -51,7 +55,8 @@ shaping::ImpulseSequence sequence_from_json(const nlohmann::ordered_json& doc) {
     const auto& it = arr[i];
     if (!it.is_object() || !it.contains("time_s") || !it.contains("amplitude") ||
         !it["time_s"].is_number() || !it["amplitude"].is_number())
-      fail_input(kWhere, "impulses[" + std::to_string(i) + "] must be {\"time_s\": number, \"amplitude\": number}");
+      fail_input(kWhere, "impulses[" + std::to_string(i) +
+                             "] must be {\"time_s\": number, \"amplitude\": number}");
     imps.push_back({it["time_s"].get<double>(), it["amplitude"].get<double>()});
   }
   return shaping::ImpulseSequence(std::move(imps));
@@ -75,12 +80,14 @@ shaping::ImpulseSequence parse_impulse_list(std::string_view text) {
   std::size_t pos = 0;
   while (pos <= text.size()) {
     const std::size_t comma = text.find(',', pos);
-    const std::string_view item = text.substr(pos, comma == std::string_view::npos ? std::string_view::npos : comma - pos);
+    const std::string_view item =
+        text.substr(pos, comma == std::string_view::npos ? std::string_view::npos : comma - pos);
     const std::size_t colon = item.find(':');
     if (colon == std::string_view::npos)
       fail_input("io::parse_impulse_list",
                  "impulse '" + std::string(item) + "' must be time_s:amplitude");
-    imps.push_back({parse_number(item.substr(0, colon), item), parse_number(item.substr(colon + 1), item)});
+    imps.push_back(
+        {parse_number(item.substr(0, colon), item), parse_number(item.substr(colon + 1), item)});
     if (comma == std::string_view::npos) break;
     pos = comma + 1;
   }

@@ -569,8 +569,12 @@ std::string dash_array(double width_px) {
 }
 
 /// How far ink reaches from a data point, px: the dot of an isolated point, a marker.
-double dot_radius(const Series& s) { return std::max(1.5, s.width_px); }
-double marker_radius(const Series& s) { return std::max(2.5, 1.2 * s.width_px); }
+double dot_radius(const Series& s) {
+  return std::max(1.5, s.width_px);
+}
+double marker_radius(const Series& s) {
+  return std::max(2.5, 1.2 * s.width_px);
+}
 
 void draw_grid(std::string& out, const Frame& f) {
   append(out, {"<g class=\"grid\" stroke=\"", kGridColor,

@@ -10,7 +10,8 @@ namespace quell::planner {
 
 TimedPath::TimedPath(geometry::Path path, std::vector<TimedMove> moves)
     : path_(std::move(path)), moves_(std::move(moves)) {
-  if (moves_.empty()) fail_input("planner::TimedPath", "moves is empty; a timed path needs at least 1");
+  if (moves_.empty())
+    fail_input("planner::TimedPath", "moves is empty; a timed path needs at least 1");
 }
 
 double TimedPath::duration_s() const {

@@ -23,7 +23,9 @@ MotionState evaluate(const Segment& s, double tau) {
 }
 
 /// Positive root of v^2 + b v - c = 0 for b, c > 0, in a form without cancellation.
-double positive_root(double b, double c) { return 2.0 * c / (b + std::sqrt(b * b + 4.0 * c)); }
+double positive_root(double b, double c) {
+  return 2.0 * c / (b + std::sqrt(b * b + 4.0 * c));
+}
 
 MoveCase classify(bool velocity_reduced, bool acceleration_reduced) {
   if (velocity_reduced) {

@@ -67,14 +67,13 @@ void residual_vibration(const ImpulseSequence& seq, const double* frequency_hz, 
 }
 
 std::vector<SensitivityPoint> sensitivity_curve(const ImpulseSequence& seq, double zeta,
-                                                double f_lo_hz, double f_hi_hz,
-                                                std::size_t count) {
+                                                double f_lo_hz, double f_hi_hz, std::size_t count) {
   constexpr const char* kWhere = "shaping::sensitivity_curve";
   require_positive(kWhere, "f_lo_hz", f_lo_hz, "Hz");
   require_positive(kWhere, "f_hi_hz", f_hi_hz, "Hz");
   if (!(f_hi_hz > f_lo_hz))
-    fail_input(kWhere, "f_hi_hz = " + format_number(f_hi_hz) + " Hz must be > f_lo_hz = " +
-                           format_number(f_lo_hz) + " Hz");
+    fail_input(kWhere, "f_hi_hz = " + format_number(f_hi_hz) +
+                           " Hz must be > f_lo_hz = " + format_number(f_lo_hz) + " Hz");
   require_count_at_least(kWhere, "count", count, 2);
   require_damping(kWhere, "zeta", zeta);
   std::vector<SensitivityPoint> out(count);

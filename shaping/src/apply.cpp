@@ -33,7 +33,6 @@ Signal apply(const ImpulseSequence& shaper, const Signal& command) {
   return out;
 }
 
-
 std::vector<ImpulseSequence> align(const std::vector<ImpulseSequence>& shapers,
                                    DelayAlignment alignment) {
   if (alignment == DelayAlignment::kNone || shapers.empty()) return shapers;

@@ -25,7 +25,8 @@ ImpulseSequence make(const std::vector<double>& amplitudes, const std::vector<do
   std::vector<Impulse> imps;
   double sum = 0.0;
   for (double a : amplitudes) sum += a;
-  for (std::size_t i = 0; i < amplitudes.size(); ++i) imps.push_back({times[i], amplitudes[i] / sum});
+  for (std::size_t i = 0; i < amplitudes.size(); ++i)
+    imps.push_back({times[i], amplitudes[i] / sum});
   return ImpulseSequence(std::move(imps));
 }
 
@@ -72,10 +73,10 @@ ImpulseSequence ei_fit(double frequency_hz, double zeta, double vtol) {
   const double v = vtol;
   const double z = zeta;
   const double td = damped_period_s(frequency_hz, zeta);
-  const double a1 = 0.2497 + 0.2496 * v + 0.8001 * z + 1.233 * v * z + 0.4960 * z * z +
-                    3.173 * v * z * z;
-  const double a3 = 0.2515 + 0.2147 * v - 0.8325 * z + 1.415 * v * z + 0.8518 * z * z -
-                    4.901 * v * z * z;
+  const double a1 =
+      0.2497 + 0.2496 * v + 0.8001 * z + 1.233 * v * z + 0.4960 * z * z + 3.173 * v * z * z;
+  const double a3 =
+      0.2515 + 0.2147 * v - 0.8325 * z + 1.415 * v * z + 0.8518 * z * z - 4.901 * v * z * z;
   const double a2 = 1.0 - (a1 + a3);
   const double t2 = (0.5000 + 0.4616 * v * z + 4.262 * v * z * z + 1.756 * v * z * z * z +
                      8.578 * v * v * z - 108.6 * v * v * z * z + 337.0 * v * v * z * z * z) *
@@ -134,8 +135,8 @@ ImpulseSequence ei_multi_hump_undamped(double frequency_hz, double vtol, int hum
   };
   // R(theta): the real vibration vector about the middle of the sequence, theta = phi / 2.
   auto vib = [&](double theta) {
-    const double x = odd ? 0.5 * (x1 + 1.0) * std::cos(2 * theta) + 0.5 * (x1 - 1.0)
-                         : x1 * std::cos(theta);
+    const double x =
+        odd ? 0.5 * (x1 + 1.0) * std::cos(2 * theta) + 0.5 * (x1 - 1.0) : x1 * std::cos(theta);
     return vtol * cheb(x);
   };
   // Cosine coefficients in theta by a DFT on a grid fine enough to be exact; impulse k
@@ -144,7 +145,8 @@ ImpulseSequence ei_multi_hump_undamped(double frequency_hz, double vtol, int hum
   std::vector<double> amps(n), times(n);
   const double t = 1.0 / frequency_hz;
   for (std::size_t k = 0; k < n; ++k) {
-    const auto h = static_cast<std::size_t>(std::abs(2 * static_cast<long>(k) - static_cast<long>(n - 1)));
+    const auto h =
+        static_cast<std::size_t>(std::abs(2 * static_cast<long>(k) - static_cast<long>(n - 1)));
     double c = 0.0;
     for (std::size_t j = 0; j < grid; ++j) {
       const double th = kTwoPi * static_cast<double>(j) / static_cast<double>(grid);
@@ -160,7 +162,8 @@ ImpulseSequence ei_multi_hump_undamped(double frequency_hz, double vtol, int hum
 HumpFeatures ei_multi_hump_features(double vtol, int humps) {
   validate_vtol("shaping::ei_multi_hump_features", vtol);
   if (humps < 1 || humps > 40)
-    fail_input("shaping::ei_multi_hump_features", "humps = " + std::to_string(humps) + " must be in [1, 40]");
+    fail_input("shaping::ei_multi_hump_features",
+               "humps = " + std::to_string(humps) + " must be in [1, 40]");
   const bool odd = humps % 2 == 1;
   const int d = odd ? (humps + 1) / 2 : humps + 1;
   const double x1 = std::cosh(std::acosh(1.0 / vtol) / d);
@@ -177,10 +180,12 @@ HumpFeatures ei_multi_hump_features(double vtol, int humps) {
   HumpFeatures out;
   std::vector<std::pair<double, bool>> below;
   for (const auto& [x, zero] : feats) {
-    if (!odd && x <= 1e-15) continue;  // Q even: only x in (0, 1] lies below the modelling frequency
+    if (!odd && x <= 1e-15)
+      continue;  // Q even: only x in (0, 1] lies below the modelling frequency
     below.push_back({ratio_of(x), zero});
   }
-  std::sort(below.begin(), below.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  std::sort(below.begin(), below.end(),
+            [](const auto& a, const auto& b) { return a.first > b.first; });
   for (const auto& [r, zero] : below) {
     out.lower.push_back(r);
     out.lower_is_zero.push_back(zero);

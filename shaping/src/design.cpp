@@ -38,7 +38,8 @@ double vector_derivative(const ImpulseSequence& s, double f, double zeta, int k)
   const double tn = s.last_time_s();
   double c = 0, sn = 0, norm = 0;
   for (const Impulse& i : s.impulses()) {
-    const double x = i.amplitude * std::pow(i.time_s / tn, k) * std::exp(-zeta * w * (tn - i.time_s));
+    const double x =
+        i.amplitude * std::pow(i.time_s / tn, k) * std::exp(-zeta * w * (tn - i.time_s));
     c += x * std::cos(w * q * i.time_s);
     sn += x * std::sin(w * q * i.time_s);
     norm += std::abs(i.amplitude);
@@ -46,7 +47,8 @@ double vector_derivative(const ImpulseSequence& s, double f, double zeta, int k)
   return std::hypot(c, sn) / norm;
 }
 
-void add(std::vector<ConstraintCheck>& out, std::string name, double value, double target, bool limit = false) {
+void add(std::vector<ConstraintCheck>& out, std::string name, double value, double target,
+         bool limit = false) {
   const double r = limit ? std::max(0.0, value - target) : std::abs(value - target);
   out.push_back({std::move(name), value, target, r});
 }
@@ -58,17 +60,28 @@ std::vector<ConstraintCheck> checks_for(const Shaper& s, int humps) {
   add(out, "unity gain", q.gain(), 1.0);
   add(out, "first impulse at t = 0", q[0].time_s, 0.0);
   switch (s.family) {
-    case Family::kZv: case Family::kZvd: case Family::kZvdd: case Family::kZvddd: case Family::kMzv:
-    case Family::kNegZv: case Family::kNegZvd: case Family::kUmZv: {
+    case Family::kZv:
+    case Family::kZvd:
+    case Family::kZvdd:
+    case Family::kZvddd:
+    case Family::kMzv:
+    case Family::kNegZv:
+    case Family::kNegZvd:
+    case Family::kUmZv: {
       add(out, "residual at the mode", residual_vibration(q, f, z), 0.0);
       const int d = s.family == Family::kZvd || s.family == Family::kNegZvd ? 1
-                    : s.family == Family::kZvdd ? 2 : s.family == Family::kZvddd ? 3 : 0;
+                    : s.family == Family::kZvdd                             ? 2
+                    : s.family == Family::kZvddd                            ? 3
+                                                                            : 0;
       for (int k = 1; k <= d; ++k)
         add(out, "derivative " + std::to_string(k) + " of the vibration vector at the mode",
             vector_derivative(q, f, z, k), 0.0);
       break;
     }
-    case Family::kEi: case Family::kEi2: case Family::kEi3: case Family::kNegEi: {
+    case Family::kEi:
+    case Family::kEi2:
+    case Family::kEi3:
+    case Family::kNegEi: {
       if (humps % 2 == 1) {
         add(out, "residual at the mode = V", residual_vibration(q, f, z), s.spec.vtol);
         add(out, "slope f dV/df at the mode", residual_slope(q, f, z), 0.0);
@@ -81,7 +94,8 @@ std::vector<ConstraintCheck> checks_for(const Shaper& s, int humps) {
   if (uses_peak(s.family) || s.family == Family::kUmZv) {
     double partial = 0, worst = -1e300;
     for (const Impulse& i : q.impulses()) worst = std::max(worst, partial += i.amplitude);
-    add(out, "largest partial sum <= P", worst, s.family == Family::kUmZv ? 1.0 : s.spec.peak, true);
+    add(out, "largest partial sum <= P", worst, s.family == Family::kUmZv ? 1.0 : s.spec.peak,
+        true);
   }
   return out;
 }
@@ -135,12 +149,16 @@ Expected<Shaper> design(Family family, const ShaperSpec& spec) {
   require_damping(kWhere, "zeta", z);
   if (uses_vtol(family)) require_in_range(kWhere, "vtol", spec.vtol, 0.0, false, 1.0, false);
   if (uses_peak(family)) require_positive(kWhere, "peak", spec.peak);
-  int humps = family == Family::kEi2 ? 2 : family == Family::kEi3 ? 3 : family == Family::kNegEi ? 1 : 1;
+  int humps = family == Family::kEi2     ? 2
+              : family == Family::kEi3   ? 3
+              : family == Family::kNegEi ? 1
+                                         : 1;
   if (spec.humps) {
     if (family == Family::kEi) {
       humps = *spec.humps;
       if (humps < 1 || humps > kMaxHumps)
-        fail_input(kWhere, "humps = " + std::to_string(humps) + " must be in [1, " + std::to_string(kMaxHumps) + "]");
+        fail_input(kWhere, "humps = " + std::to_string(humps) + " must be in [1, " +
+                               std::to_string(kMaxHumps) + "]");
     } else if ((family != Family::kEi2 && family != Family::kEi3) || *spec.humps != humps) {
       fail_input(kWhere, "humps = " + std::to_string(*spec.humps) + " applies to family ei only (" +
                              std::string(to_string(family)) + " has a fixed shape)");
@@ -151,11 +169,21 @@ Expected<Shaper> design(Family family, const ShaperSpec& spec) {
   out.spec = spec;
   out.modes = {spec.mode};
   switch (family) {
-    case Family::kZv: out.sequence = zv(f, z); break;
-    case Family::kZvd: out.sequence = zvd(f, z); break;
-    case Family::kZvdd: out.sequence = zvdd(f, z); break;
-    case Family::kZvddd: out.sequence = zvddd(f, z); break;
-    case Family::kMzv: out.sequence = mzv(f, z); break;
+    case Family::kZv:
+      out.sequence = zv(f, z);
+      break;
+    case Family::kZvd:
+      out.sequence = zvd(f, z);
+      break;
+    case Family::kZvdd:
+      out.sequence = zvdd(f, z);
+      break;
+    case Family::kZvddd:
+      out.sequence = zvddd(f, z);
+      break;
+    case Family::kMzv:
+      out.sequence = mzv(f, z);
+      break;
     case Family::kEi:
     case Family::kEi2:
     case Family::kEi3: {
@@ -166,7 +194,8 @@ Expected<Shaper> design(Family family, const ShaperSpec& spec) {
                                     : ei_multi_hump_undamped(f, spec.vtol, humps);
       } else {
         auto solved = solve_hump_ei(humps, f, z, spec.vtol);
-        if (!solved) return no_solution(std::string(to_string(family)) + ": " + solved.error().reason);
+        if (!solved)
+          return no_solution(std::string(to_string(family)) + ": " + solved.error().reason);
         out.sequence = solved->sequence;
         out.method = Method::kSolved;
       }
@@ -185,7 +214,8 @@ Expected<Shaper> design(Family family, const ShaperSpec& spec) {
         break;
       }
       auto solved = solve_negative(kind, f, z, spec.peak, spec.vtol);
-      if (!solved) return no_solution(std::string(to_string(family)) + ": " + solved.error().reason);
+      if (!solved)
+        return no_solution(std::string(to_string(family)) + ": " + solved.error().reason);
       out.sequence = solved->sequence;
       out.method = Method::kSolved;
       break;
@@ -201,22 +231,25 @@ Expected<Shaper> design(Family family, const ShaperSpec& spec) {
   out.checks = checks_for(out, humps);
   for (const ConstraintCheck& c : out.checks)
     if (!(c.residual <= 1e-9))
-      return no_solution(std::string(to_string(family)) + ": constraint '" + c.name + "' misses by " +
-                         format_number(c.residual));
+      return no_solution(std::string(to_string(family)) + ": constraint '" + c.name +
+                         "' misses by " + format_number(c.residual));
   return out;
 }
 
 MultiMode parse_multi_mode(std::string_view name) {
   if (name == "convolve") return MultiMode::kConvolve;
   if (name == "direct") return MultiMode::kDirect;
-  fail_input("shaping::parse_multi_mode", "multi = '" + std::string(name) + "' is not one of convolve, direct");
+  fail_input("shaping::parse_multi_mode",
+             "multi = '" + std::string(name) + "' is not one of convolve, direct");
 }
 
-Expected<Shaper> design(Family family, const std::vector<Mode>& modes, MultiMode multi, const ShaperSpec& spec) {
+Expected<Shaper> design(Family family, const std::vector<Mode>& modes, MultiMode multi,
+                        const ShaperSpec& spec) {
   constexpr const char* kWhere = "shaping::design";
   if (modes.empty()) fail_input(kWhere, "modes is empty; give at least 1 mode");
   for (std::size_t i = 0; i < modes.size(); ++i) {
-    require_positive(kWhere, "modes[" + std::to_string(i) + "].frequency_hz", modes[i].frequency_hz, "Hz");
+    require_positive(kWhere, "modes[" + std::to_string(i) + "].frequency_hz", modes[i].frequency_hz,
+                     "Hz");
     require_damping(kWhere, "modes[" + std::to_string(i) + "].zeta", modes[i].zeta);
   }
   ShaperSpec first = spec;
@@ -242,18 +275,23 @@ Expected<Shaper> design(Family family, const std::vector<Mode>& modes, MultiMode
     }
   } else {
     if (family != Family::kZv && family != Family::kZvd)
-      fail_input(kWhere, "multi = direct applies to families zv and zvd, not " + std::string(to_string(family)));
+      fail_input(kWhere, "multi = direct applies to families zv and zvd, not " +
+                             std::string(to_string(family)));
     if (modes.size() != 2)
       fail_input(kWhere, "multi = direct solves two modes; " + std::to_string(modes.size()) +
                              " were given (use convolve)");
     auto solved = solve_two_mode_direct(modes[0], modes[1], family == Family::kZvd ? 1 : 0);
-    if (!solved) return no_solution(std::string(to_string(family)) + " direct: " + solved.error().reason);
+    if (!solved)
+      return no_solution(std::string(to_string(family)) + " direct: " + solved.error().reason);
     out.sequence = solved->sequence;
-    out.method = modes[0].zeta == 0.0 && modes[1].zeta == 0.0 ? Method::kClosedForm : Method::kSolved;
+    out.method =
+        modes[0].zeta == 0.0 && modes[1].zeta == 0.0 ? Method::kClosedForm : Method::kSolved;
   }
   // The combined sequence against every mode.
   out.checks.erase(std::remove_if(out.checks.begin(), out.checks.end(),
-                                  [](const ConstraintCheck& c) { return c.name.find("(alone)") == std::string::npos; }),
+                                  [](const ConstraintCheck& c) {
+                                    return c.name.find("(alone)") == std::string::npos;
+                                  }),
                    out.checks.end());
   add(out.checks, "unity gain", out.sequence.gain(), 1.0);
   add(out.checks, "first impulse at t = 0", out.sequence[0].time_s, 0.0);
@@ -271,8 +309,8 @@ Expected<Shaper> design(Family family, const std::vector<Mode>& modes, MultiMode
   }
   for (const ConstraintCheck& c : out.checks)
     if (!(c.residual <= 1e-9))
-      return no_solution(std::string(to_string(family)) + ": constraint '" + c.name + "' misses by " +
-                         format_number(c.residual));
+      return no_solution(std::string(to_string(family)) + ": constraint '" + c.name +
+                         "' misses by " + format_number(c.residual));
   return out;
 }
 

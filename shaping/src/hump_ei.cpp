@@ -26,7 +26,8 @@ Expected<HumpEiSolution> solve_hump_ei(int humps, double frequency_hz, double ze
   const ImpulseSequence start = ei_multi_hump_undamped(frequency_hz, vtol, humps);
   // Off-model features, from the undamped closed form's Chebyshev roots and extrema.
   const HumpFeatures feats = ei_multi_hump_features(vtol, humps);
-  if (feats.lower.size() != q) return no_solution("could not locate the undamped zeros and humps to start from");
+  if (feats.lower.size() != q)
+    return no_solution("could not locate the undamped zeros and humps to start from");
   SquareProblem p;
   p.impulses = q + 2;
   p.at_model = humps % 2 == 0 ? ModelCondition::kZero : ModelCondition::kHump;
@@ -43,7 +44,8 @@ Expected<HumpEiSolution> solve_hump_ei(int humps, double frequency_hz, double ze
   auto verify = [&](const SquareSolution& solved) -> Expected<HumpEiSolution> {
     const SquareState& st = solved.state;
     for (std::size_t i = 0; i < st.impulses.size(); ++i) {
-      if (!(st.impulses[i].amplitude > 0.0)) return no_solution("solution has a non-positive amplitude");
+      if (!(st.impulses[i].amplitude > 0.0))
+        return no_solution("solution has a non-positive amplitude");
       if (i > 0 && !(st.impulses[i].time_s > st.impulses[i - 1].time_s))
         return no_solution("solution has impulse times out of order");
     }
@@ -68,10 +70,12 @@ Expected<HumpEiSolution> solve_hump_ei(int humps, double frequency_hz, double ze
     const double lo = all.front().first, hi = all.back().first;
     constexpr std::size_t kScan = 400;
     std::array<double, kScan + 1> freq{}, res{};
-    for (std::size_t k = 0; k <= kScan; ++k) freq[k] = frequency_hz * (lo + (hi - lo) * static_cast<double>(k) / kScan);
+    for (std::size_t k = 0; k <= kScan; ++k)
+      freq[k] = frequency_hz * (lo + (hi - lo) * static_cast<double>(k) / kScan);
     residual_vibration(seq, freq.data(), freq.size(), zeta, res.data());
     for (double v : res)
-      if (v > vtol * (1 + 1e-6) + 1e-12) return no_solution("solution's residual exceeds vtol between its outer zeros");
+      if (v > vtol * (1 + 1e-6) + 1e-12)
+        return no_solution("solution's residual exceeds vtol between its outer zeros");
     sol.sequence = std::move(seq);
     sol.max_constraint_error = solved.max_equation_error;
     sol.newton_iterations = solved.newton_iterations;

@@ -35,8 +35,8 @@ ImpulseSequence::ImpulseSequence(std::vector<Impulse> impulses) {
   double sum = 0.0;
   for (const Impulse& imp : impulses_) sum += imp.amplitude;
   if (impulses_.empty() || !(std::abs(sum) > 0.0))
-    fail_input(kWhere, "total gain (sum of amplitudes) = " + format_number(sum) +
-                           " must be non-zero");
+    fail_input(kWhere,
+               "total gain (sum of amplitudes) = " + format_number(sum) + " must be non-zero");
 }
 
 double ImpulseSequence::duration_s() const {
@@ -73,7 +73,8 @@ ImpulseSequence convolve(const ImpulseSequence& a, const ImpulseSequence& b) {
   std::vector<Impulse> out;
   out.reserve(a.size() * b.size());
   for (const Impulse& x : a.impulses())
-    for (const Impulse& y : b.impulses()) out.push_back({x.time_s + y.time_s, x.amplitude * y.amplitude});
+    for (const Impulse& y : b.impulses())
+      out.push_back({x.time_s + y.time_s, x.amplitude * y.amplitude});
   return ImpulseSequence(std::move(out));
 }
 

@@ -16,7 +16,8 @@ LowPass design_lowpass(double pass_hz, double stop_hz, int taps, double sample_r
   require_positive(kWhere, "pass_hz", pass_hz, "Hz");
   require_positive(kWhere, "sample_rate_hz", sample_rate_hz, "Hz");
   require_in_range(kWhere, "stop_hz", stop_hz, pass_hz, false, 0.5 * sample_rate_hz, false, "Hz");
-  if (taps < 3 || taps > 4097) fail_input(kWhere, "taps = " + std::to_string(taps) + " must be in [3, 4097]");
+  if (taps < 3 || taps > 4097)
+    fail_input(kWhere, "taps = " + std::to_string(taps) + " must be in [3, 4097]");
   // Linear-phase least-squares FIR (the standard "firls" method): symmetric taps chosen to
   // minimise the squared error to 1 over the pass band plus 10 x the squared gain over the
   // stop band, on a dense grid; then scaled to unity gain at 0 Hz.
@@ -56,7 +57,8 @@ LowPass design_lowpass(double pass_hz, double stop_hz, int taps, double sample_r
   double sum = 0.0;
   for (double v : h) sum += v;
   std::vector<Impulse> imps;
-  for (int k = 0; k < taps; ++k) imps.push_back({k / sample_rate_hz, h[static_cast<std::size_t>(k)] / sum});
+  for (int k = 0; k < taps; ++k)
+    imps.push_back({k / sample_rate_hz, h[static_cast<std::size_t>(k)] / sum});
   LowPass lp;
   lp.pass_hz = pass_hz;
   lp.stop_hz = stop_hz;

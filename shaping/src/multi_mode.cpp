@@ -36,7 +36,8 @@ ImpulseSequence two_mode_zv_undamped(double f1_hz, double f2_hz) {
 }
 
 ImpulseSequence two_mode_zvd_fit(const Mode& a, const Mode& b) {
-  const double lo = std::min(a.frequency_hz, b.frequency_hz), hi = std::max(a.frequency_hz, b.frequency_hz);
+  const double lo = std::min(a.frequency_hz, b.frequency_hz),
+               hi = std::max(a.frequency_hz, b.frequency_hz);
   validate_pair("shaping::two_mode_zvd_fit", lo, hi);
   const double r = hi / lo, z = 0.5 * (a.zeta + b.zeta), td = 1.0 / lo;
   const double r2 = r * r, z2 = z * z;
@@ -45,14 +46,18 @@ ImpulseSequence two_mode_zvd_fit(const Mode& a, const Mode& b) {
   const double a3 = .7030 - .3964 * r + .1076 * r2 - 1.4736 * z + 1.5214 * r * z - .4604 * r2 * z;
   const double a4 = .0451 + .2846 * r - .0982 * r2 + .3336 * z - 1.4657 * r * z + .4953 * r2 * z;
   const double a5 = .1037 - .0884 * r + .0452 * r2 - .6813 * z + .6529 * r * z - .2714 * r2 * z;
-  const double t2 = (.753 - .306 * r + .047 * r2 + 2.017 * z - 2.694 * r * z + .889 * r2 * z - 12.796 * z2 +
-                     16.342 * r * z2 - 4.860 * r2 * z2) * td;
-  const double t3 = (1.453 - .551 * r + .0788 * r2 - .143 * z + .232 * r * z - .0599 * r2 * z + 3.687 * z2 -
-                     4.543 * r * z2 + 1.519 * r2 * z2) * td;
-  const double t4 = (2.208 - .858 * r + .127 * r2 + 2.052 * z - 2.662 * r * z + .857 * r2 * z - 9.054 * z2 +
-                     12.045 * r * z2 - 3.561 * r2 * z2) * td;
-  const double t5 = (2.908 - 1.102 * r + .158 * r2 + .757 * z - .821 * r * z + .205 * r2 * z + 5.150 * z2 -
-                     6.010 * r * z2 + 2.001 * r2 * z2) * td;
+  const double t2 = (.753 - .306 * r + .047 * r2 + 2.017 * z - 2.694 * r * z + .889 * r2 * z -
+                     12.796 * z2 + 16.342 * r * z2 - 4.860 * r2 * z2) *
+                    td;
+  const double t3 = (1.453 - .551 * r + .0788 * r2 - .143 * z + .232 * r * z - .0599 * r2 * z +
+                     3.687 * z2 - 4.543 * r * z2 + 1.519 * r2 * z2) *
+                    td;
+  const double t4 = (2.208 - .858 * r + .127 * r2 + 2.052 * z - 2.662 * r * z + .857 * r2 * z -
+                     9.054 * z2 + 12.045 * r * z2 - 3.561 * r2 * z2) *
+                    td;
+  const double t5 = (2.908 - 1.102 * r + .158 * r2 + .757 * z - .821 * r * z + .205 * r2 * z +
+                     5.150 * z2 - 6.010 * r * z2 + 2.001 * r2 * z2) *
+                    td;
   return ImpulseSequence({{0.0, a1}, {t2, a2}, {t3, a3}, {t4, a4}, {t5, a5}});
 }
 
@@ -63,7 +68,8 @@ Expected<MultiModeSolution> solve_two_mode_direct(const Mode& a, const Mode& b, 
   require_damping(kWhere, "modes[0].zeta", a.zeta);
   require_damping(kWhere, "modes[1].zeta", b.zeta);
   if (derivatives != 0 && derivatives != 1)
-    fail_input(kWhere, "derivatives = " + std::to_string(derivatives) + " must be 0 (ZV) or 1 (ZVD)");
+    fail_input(kWhere,
+               "derivatives = " + std::to_string(derivatives) + " must be 0 (ZV) or 1 (ZVD)");
   if (std::abs(a.frequency_hz - b.frequency_hz) <= 1e-9 * a.frequency_hz)
     fail_input(kWhere, "the two modes have the same frequency; design a single-mode shaper");
   const Mode& lo = a.frequency_hz < b.frequency_hz ? a : b;
@@ -74,8 +80,9 @@ Expected<MultiModeSolution> solve_two_mode_direct(const Mode& a, const Mode& b, 
   p.model_derivatives = derivatives;
   p.extra_modes = {{hi.frequency_hz / lo.frequency_hz, hi.zeta, derivatives}};
   // The modelling mode carries the low mode's damping; the extra mode its own.
-  const ImpulseSequence undamped = derivatives == 1 ? two_mode_zvd_undamped(lo.frequency_hz, hi.frequency_hz)
-                                                    : two_mode_zv_undamped(lo.frequency_hz, hi.frequency_hz);
+  const ImpulseSequence undamped = derivatives == 1
+                                       ? two_mode_zvd_undamped(lo.frequency_hz, hi.frequency_hz)
+                                       : two_mode_zv_undamped(lo.frequency_hz, hi.frequency_hz);
   std::vector<SquareState> starts;
   if (lo.zeta == 0.0 && hi.zeta == 0.0) {
     starts.push_back({undamped.impulses(), {}, {}});
@@ -104,7 +111,8 @@ Expected<MultiModeSolution> solve_two_mode_direct(const Mode& a, const Mode& b, 
         lam = next;
         step = std::min(0.5, 1.5 * step);
       } else if ((step *= 0.5) < 1e-4) {
-        return no_solution("continuation in damping stopped at " + format_number(lam) + " of the way");
+        return no_solution("continuation in damping stopped at " + format_number(lam) +
+                           " of the way");
       }
     }
     last.newton_iterations = iterations;
@@ -113,9 +121,11 @@ Expected<MultiModeSolution> solve_two_mode_direct(const Mode& a, const Mode& b, 
   const auto& imps = solved->state.impulses;
   for (std::size_t i = 0; i < imps.size(); ++i) {
     if (!(imps[i].amplitude > 0.0))
-      return no_solution("the direct two-mode solution has a negative impulse (amplitudes must be >= 0; "
-                         "the undamped ZVD sequence turns negative for f2/f1 > 3): use convolution");
-    if (i > 0 && !(imps[i].time_s > imps[i - 1].time_s)) return no_solution("solution has impulse times out of order");
+      return no_solution(
+          "the direct two-mode solution has a negative impulse (amplitudes must be >= 0; "
+          "the undamped ZVD sequence turns negative for f2/f1 > 3): use convolution");
+    if (i > 0 && !(imps[i].time_s > imps[i - 1].time_s))
+      return no_solution("solution has impulse times out of order");
   }
   ImpulseSequence seq(imps);
   for (const Mode& m : {lo, hi})

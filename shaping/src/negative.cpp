@@ -26,24 +26,53 @@ constexpr std::array<std::array<Fit, 2>, 3> kTable1{{
 // shapers follow + 0.06008 to 1e-4 T_d over zeta in [0, 0.25] and the printed sign drifts to
 // 5e-3 T_d at zeta = 0.2, so the minus is taken as an OCR error (tests/shaping/test_negative.cpp).
 constexpr std::array<std::array<Fit, 4>, 3> kTable2{{
-    {{{0.15236, 0.23230, 0.09745}, {0.27750, 0.10237, -0.00612}, {0.63139, 0.33716, -0.07724}, {0.67903, 0.18179, 0.06008}}},
-    {{{0.11700, 0.15424, 0.03449}, {0.26041, 0.11899, -0.05910}, {0.49378, 0.15092, -0.25380}, {0.56273, 0.04255, -0.19898}}},
-    {{{0.10022, 0.11695, 0.00246}, {0.24352, 0.10877, -0.08790}, {0.44109, 0.11059, -0.23127}, {0.51155, 0.02121, -0.20054}}},
+    {{{0.15236, 0.23230, 0.09745},
+      {0.27750, 0.10237, -0.00612},
+      {0.63139, 0.33716, -0.07724},
+      {0.67903, 0.18179, 0.06008}}},
+    {{{0.11700, 0.15424, 0.03449},
+      {0.26041, 0.11899, -0.05910},
+      {0.49378, 0.15092, -0.25380},
+      {0.56273, 0.04255, -0.19898}}},
+    {{{0.10022, 0.11695, 0.00246},
+      {0.24352, 0.10877, -0.08790},
+      {0.44109, 0.11059, -0.23127},
+      {0.51155, 0.02121, -0.20054}}},
 }};
 // Table 3 (negative EI, V = 5%).
 constexpr std::array<std::array<Fit, 4>, 3> kTable3{{
-    {{{0.15687, 0.24004, 0.20367}, {0.28151, 0.10650, 0.09280}, {0.63431, 0.33886, -0.12776}, {0.68414, 0.18236, 0.00839}}},
-    {{{0.11955, 0.16127, 0.05206}, {0.26356, 0.12551, -0.03963}, {0.49804, 0.15508, -0.24101}, {0.56866, 0.04558, -0.18732}}},
-    {{{0.10219, 0.12192, 0.01197}, {0.24639, 0.11404, -0.07655}, {0.44526, 0.11468, -0.22230}, {0.51719, 0.02439, -0.19225}}},
+    {{{0.15687, 0.24004, 0.20367},
+      {0.28151, 0.10650, 0.09280},
+      {0.63431, 0.33886, -0.12776},
+      {0.68414, 0.18236, 0.00839}}},
+    {{{0.11955, 0.16127, 0.05206},
+      {0.26356, 0.12551, -0.03963},
+      {0.49804, 0.15508, -0.24101},
+      {0.56866, 0.04558, -0.18732}}},
+    {{{0.10219, 0.12192, 0.01197},
+      {0.24639, 0.11404, -0.07655},
+      {0.44526, 0.11468, -0.22230},
+      {0.51719, 0.02439, -0.19225}}},
 }};
 // Table 4 (negative EI, V = 10%).
 constexpr std::array<std::array<Fit, 4>, 3> kTable4{{
-    {{{0.16136, 0.24772, 0.31367}, {0.28547, 0.11044, 0.19967}, {0.63719, 0.33687, -0.14612}, {0.68919, 0.17941, -0.01215}}},
-    {{{0.12207, 0.16808, 0.07038}, {0.26661, 0.13190, -0.019712}, {0.50210, 0.15873, -0.22743}, {0.57439, 0.04813, -0.17499}}},
-    {{{0.10412, 0.12667, 0.02201}, {0.24916, 0.11908, -0.06480}, {0.44925, 0.11835, -0.21300}, {0.52261, 0.02720, -0.18377}}},
+    {{{0.16136, 0.24772, 0.31367},
+      {0.28547, 0.11044, 0.19967},
+      {0.63719, 0.33687, -0.14612},
+      {0.68919, 0.17941, -0.01215}}},
+    {{{0.12207, 0.16808, 0.07038},
+      {0.26661, 0.13190, -0.019712},
+      {0.50210, 0.15873, -0.22743},
+      {0.57439, 0.04813, -0.17499}}},
+    {{{0.10412, 0.12667, 0.02201},
+      {0.24916, 0.11908, -0.06480},
+      {0.44925, 0.11835, -0.21300},
+      {0.52261, 0.02720, -0.18377}}},
 }};
 
-double eval(const Fit& c, double z) { return c[0] + c[1] * z + c[2] * z * z; }
+double eval(const Fit& c, double z) {
+  return c[0] + c[1] * z + c[2] * z * z;
+}
 
 void validate(const char* where, double frequency_hz, double zeta, double peak) {
   require_positive(where, "frequency_hz", frequency_hz, "Hz");
@@ -56,15 +85,18 @@ std::vector<double> gams_guess(double zeta, double peak) {
   auto g = [&](double a, double b, double c, double d, double e) {
     return (a + b * zeta) * std::exp(-(c + d * zeta + e * zeta * zeta) * std::log(peak));
   };
-  return {0.0, g(0.15048, 0.26755, 0.37191, 0.34711, 0.075744), g(0.28746, 0.12505, 0.1618, 0.01035, 0.23769),
-          g(0.61213, 0.20742, 0.28491, 0.15455, 0.07634), g(0.70002, 0.08883, 0.24135, 0.10405, 0.17039)};
+  return {0.0, g(0.15048, 0.26755, 0.37191, 0.34711, 0.075744),
+          g(0.28746, 0.12505, 0.1618, 0.01035, 0.23769),
+          g(0.61213, 0.20742, 0.28491, 0.15455, 0.07634),
+          g(0.70002, 0.08883, 0.24135, 0.10405, 0.17039)};
 }
 
-Expected<NegativeSolution> finish(const SquareProblem& p, const SquareSolution& s, double frequency_hz,
-                                  double zeta, double peak, bool check_peak) {
+Expected<NegativeSolution> finish(const SquareProblem& p, const SquareSolution& s,
+                                  double frequency_hz, double zeta, double peak, bool check_peak) {
   const auto& imps = s.state.impulses;
   for (std::size_t i = 1; i < imps.size(); ++i)
-    if (!(imps[i].time_s > imps[i - 1].time_s)) return no_solution("solution has impulse times out of order");
+    if (!(imps[i].time_s > imps[i - 1].time_s))
+      return no_solution("solution has impulse times out of order");
   if (!(imps[0].time_s == 0.0)) return no_solution("solution does not start at t = 0");
   ImpulseSequence seq(imps);
   // Independent verification in physical terms.
@@ -75,7 +107,8 @@ Expected<NegativeSolution> finish(const SquareProblem& p, const SquareSolution& 
     return no_solution("solution's vibration at the mode is " + format_number(v_model));
   for (double r : s.state.zero_ratios) {
     if (!(r > 0.0)) return no_solution("solution has a zero at a non-positive frequency");
-    if (residual_vibration(seq, r * frequency_hz, zeta) > 1e-9) return no_solution("solution misses a zero");
+    if (residual_vibration(seq, r * frequency_hz, zeta) > 1e-9)
+      return no_solution("solution misses a zero");
   }
   if (check_peak) {
     double partial = 0.0;
@@ -98,15 +131,17 @@ std::vector<double> negative_amplitudes(NegativeKind kind, double p) {
 ImpulseSequence negative_zv_undamped(double frequency_hz, double peak) {
   constexpr const char* kWhere = "shaping::negative_zv_undamped";
   validate(kWhere, frequency_hz, 0.0, peak);
-  if (peak < 0.5) fail_input(kWhere, "peak = " + format_number(peak) + " must be >= 0.5 (Eq. 6 has no real solution below)");
+  if (peak < 0.5)
+    fail_input(kWhere, "peak = " + format_number(peak) +
+                           " must be >= 0.5 (Eq. 6 has no real solution below)");
   const double t = 1.0 / frequency_hz, p = peak;
   const double t2 = t / kTwoPi * std::acos((4 * p * p - 2 * p - 1) / (4 * p * p));
   const double t3 = t / kTwoPi * std::acos((2 * p * p - 2 * p - 1) / (2 * p * (p + 1)));
   return ImpulseSequence({{0.0, p}, {t2, -2 * p}, {t3, p + 1}});
 }
 
-std::optional<ImpulseSequence> negative_table_fit(NegativeKind kind, double frequency_hz, double zeta,
-                                                  double peak, double vtol) {
+std::optional<ImpulseSequence> negative_table_fit(NegativeKind kind, double frequency_hz,
+                                                  double zeta, double peak, double vtol) {
   validate("shaping::negative_table_fit", frequency_hz, zeta, peak);
   const int pi = static_cast<int>(std::lround(peak));
   if (std::abs(peak - pi) > 1e-12 || pi < 1 || pi > 3) return std::nullopt;
@@ -114,19 +149,25 @@ std::optional<ImpulseSequence> negative_table_fit(NegativeKind kind, double freq
   const auto amps = negative_amplitudes(kind, peak);
   std::vector<Impulse> imps{{0.0, amps[0]}};
   auto add = [&](const auto& fits) {
-    for (std::size_t k = 0; k < fits.size(); ++k) imps.push_back({eval(fits[k], zeta) * td, amps[k + 1]});
+    for (std::size_t k = 0; k < fits.size(); ++k)
+      imps.push_back({eval(fits[k], zeta) * td, amps[k + 1]});
   };
   const auto row = static_cast<std::size_t>(pi - 1);
-  if (kind == NegativeKind::kZv) add(kTable1[row]);
-  else if (kind == NegativeKind::kZvd) add(kTable2[row]);
-  else if (std::abs(vtol - 0.05) < 1e-12) add(kTable3[row]);
-  else if (std::abs(vtol - 0.10) < 1e-12) add(kTable4[row]);
-  else return std::nullopt;
+  if (kind == NegativeKind::kZv)
+    add(kTable1[row]);
+  else if (kind == NegativeKind::kZvd)
+    add(kTable2[row]);
+  else if (std::abs(vtol - 0.05) < 1e-12)
+    add(kTable3[row]);
+  else if (std::abs(vtol - 0.10) < 1e-12)
+    add(kTable4[row]);
+  else
+    return std::nullopt;
   return ImpulseSequence(imps);
 }
 
-Expected<NegativeSolution> solve_negative(NegativeKind kind, double frequency_hz, double zeta, double peak,
-                                          double vtol, SolverStart start_from) {
+Expected<NegativeSolution> solve_negative(NegativeKind kind, double frequency_hz, double zeta,
+                                          double peak, double vtol, SolverStart start_from) {
   constexpr const char* kWhere = "shaping::solve_negative";
   validate(kWhere, frequency_hz, zeta, peak);
   if (kind == NegativeKind::kEi) require_in_range(kWhere, "vtol", vtol, 0.0, false, 1.0, false);
@@ -153,9 +194,11 @@ Expected<NegativeSolution> solve_negative(NegativeKind kind, double frequency_hz
     }
     return s;
   };
-  if (auto fit = negative_table_fit(kind, frequency_hz, zeta, peak, vtol)) starts.push_back(with_zeros(fit->impulses()));
+  if (auto fit = negative_table_fit(kind, frequency_hz, zeta, peak, vtol))
+    starts.push_back(with_zeros(fit->impulses()));
   if (kind == NegativeKind::kZv) {
-    if (zeta == 0.0) starts.push_back(with_zeros(negative_zv_undamped(frequency_hz, peak).impulses()));
+    if (zeta == 0.0)
+      starts.push_back(with_zeros(negative_zv_undamped(frequency_hz, peak).impulses()));
   } else {
     const auto g = gams_guess(zeta, peak);
     std::vector<Impulse> imps;
@@ -203,7 +246,8 @@ Expected<NegativeSolution> solve_negative(NegativeKind kind, double frequency_hz
     const double next = std::min(1.0, lam + step);
     set_params(next);
     SquareState guess = st;
-    for (std::size_t i = 0; i < guess.impulses.size(); ++i) guess.impulses[i].amplitude = q.fixed_amplitudes[i];
+    for (std::size_t i = 0; i < guess.impulses.size(); ++i)
+      guess.impulses[i].amplitude = q.fixed_amplitudes[i];
     auto r = solve_square(q, frequency_hz, zeta, guess);
     if (r) {
       st = r->state;
@@ -212,8 +256,8 @@ Expected<NegativeSolution> solve_negative(NegativeKind kind, double frequency_hz
       lam = next;
       step = std::min(0.5, step * 1.5);
     } else if ((step *= 0.5) < 1e-4) {
-      return no_solution("continuation in P and V stopped at " + format_number(lam) + " of the way: " +
-                         r.error().reason);
+      return no_solution("continuation in P and V stopped at " + format_number(lam) +
+                         " of the way: " + r.error().reason);
     }
   }
   last.newton_iterations = iterations;

@@ -24,8 +24,11 @@ struct Layout {
   [[nodiscard]] std::size_t unknowns() const { return hump_offset() + p->free_humps; }
   [[nodiscard]] std::size_t equations() const {
     std::size_t e = free_amps ? 1 : 0;
-    e += p->at_model == ModelCondition::kZero ? 2 * (1 + static_cast<std::size_t>(p->model_derivatives)) : 2;
-    for (const ExtraModeZero& m : p->extra_modes) e += 2 * (1 + static_cast<std::size_t>(m.derivatives));
+    e += p->at_model == ModelCondition::kZero
+             ? 2 * (1 + static_cast<std::size_t>(p->model_derivatives))
+             : 2;
+    for (const ExtraModeZero& m : p->extra_modes)
+      e += 2 * (1 + static_cast<std::size_t>(m.derivatives));
     return e + 2 * p->free_zeros + 2 * p->free_humps;
   }
   double amp(const Eigen::VectorXd& z, std::size_t i) const {
@@ -59,13 +62,15 @@ Sums sums(const Eigen::VectorXd& z, const Layout& L, double r, double zeta) {
 
 // sum A_i tau_i^k exp(-zeta r (tau_n - tau_i)) exp(i r q tau_i): the k-th frequency
 // derivative of the vibration vector at ratio r, up to a non-zero factor.
-std::pair<double, double> moment(const Eigen::VectorXd& z, const Layout& L, int k, double zeta, double r) {
+std::pair<double, double> moment(const Eigen::VectorXd& z, const Layout& L, int k, double zeta,
+                                 double r) {
   const double q = std::sqrt(1.0 - zeta * zeta);
   const double tau_n = L.tau(z, L.n - 1);
   double c = 0, s = 0;
   for (std::size_t i = 0; i < L.n; ++i) {
     const double a = L.amp(z, i), tau = L.tau(z, i);
-    const double w = a * std::pow(tau / std::max(tau_n, 1e-300), k) * std::exp(-zeta * r * (tau_n - tau));
+    const double w =
+        a * std::pow(tau / std::max(tau_n, 1e-300), k) * std::exp(-zeta * r * (tau_n - tau));
     c += w * std::cos(r * q * tau);
     s += w * std::sin(r * q * tau);
   }
@@ -103,9 +108,12 @@ Eigen::VectorXd residuals(const Eigen::VectorXd& z, const Layout& L, double zeta
   } else {
     hump_at(1.0);
   }
-  for (const ExtraModeZero& m : p.extra_modes) zero_with_derivatives(m.ratio, m.zeta, m.derivatives);
-  for (std::size_t j = 0; j < p.free_zeros; ++j) zero_at(z(static_cast<Eigen::Index>(L.zero_offset() + j)));
-  for (std::size_t j = 0; j < p.free_humps; ++j) hump_at(z(static_cast<Eigen::Index>(L.hump_offset() + j)));
+  for (const ExtraModeZero& m : p.extra_modes)
+    zero_with_derivatives(m.ratio, m.zeta, m.derivatives);
+  for (std::size_t j = 0; j < p.free_zeros; ++j)
+    zero_at(z(static_cast<Eigen::Index>(L.zero_offset() + j)));
+  for (std::size_t j = 0; j < p.free_humps; ++j)
+    hump_at(z(static_cast<Eigen::Index>(L.hump_offset() + j)));
   return f;
 }
 
@@ -123,16 +131,20 @@ Eigen::VectorXd pack(const Layout& L, const SquareState& s, double w_m) {
     for (std::size_t i = 0; i < L.n; ++i) z(static_cast<Eigen::Index>(i)) = s.impulses[i].amplitude;
   for (std::size_t i = 1; i < L.n; ++i)
     z(static_cast<Eigen::Index>(L.time_offset() + i - 1)) = w_m * s.impulses[i].time_s;
-  for (std::size_t j = 0; j < L.p->free_zeros; ++j) z(static_cast<Eigen::Index>(L.zero_offset() + j)) = s.zero_ratios[j];
-  for (std::size_t j = 0; j < L.p->free_humps; ++j) z(static_cast<Eigen::Index>(L.hump_offset() + j)) = s.hump_ratios[j];
+  for (std::size_t j = 0; j < L.p->free_zeros; ++j)
+    z(static_cast<Eigen::Index>(L.zero_offset() + j)) = s.zero_ratios[j];
+  for (std::size_t j = 0; j < L.p->free_humps; ++j)
+    z(static_cast<Eigen::Index>(L.hump_offset() + j)) = s.hump_ratios[j];
   return z;
 }
 
 SquareState unpack(const Layout& L, const Eigen::VectorXd& z, double w_m) {
   SquareState s;
   for (std::size_t i = 0; i < L.n; ++i) s.impulses.push_back({L.tau(z, i) / w_m, L.amp(z, i)});
-  for (std::size_t j = 0; j < L.p->free_zeros; ++j) s.zero_ratios.push_back(z(static_cast<Eigen::Index>(L.zero_offset() + j)));
-  for (std::size_t j = 0; j < L.p->free_humps; ++j) s.hump_ratios.push_back(z(static_cast<Eigen::Index>(L.hump_offset() + j)));
+  for (std::size_t j = 0; j < L.p->free_zeros; ++j)
+    s.zero_ratios.push_back(z(static_cast<Eigen::Index>(L.zero_offset() + j)));
+  for (std::size_t j = 0; j < L.p->free_humps; ++j)
+    s.hump_ratios.push_back(z(static_cast<Eigen::Index>(L.hump_offset() + j)));
   return s;
 }
 
@@ -176,12 +188,14 @@ constexpr double kConverged = 1e-12;
 
 void check_square(const SquareProblem& p) {
   constexpr const char* kWhere = "shaping::solve_square";
-  if (p.impulses < 2) fail_input(kWhere, "impulses = " + std::to_string(p.impulses) + " must be >= 2");
+  if (p.impulses < 2)
+    fail_input(kWhere, "impulses = " + std::to_string(p.impulses) + " must be >= 2");
   if (!p.fixed_amplitudes.empty() && p.fixed_amplitudes.size() != p.impulses)
     fail_input(kWhere, "fixed_amplitudes has " + std::to_string(p.fixed_amplitudes.size()) +
                            " values for " + std::to_string(p.impulses) + " impulses");
   if (p.model_derivatives < 0 || p.model_derivatives > 4)
-    fail_input(kWhere, "model_derivatives = " + std::to_string(p.model_derivatives) + " must be in [0, 4]");
+    fail_input(kWhere,
+               "model_derivatives = " + std::to_string(p.model_derivatives) + " must be in [0, 4]");
   const Layout L = layout_of(p);
   if (L.unknowns() != L.equations())
     fail_input(kWhere, "the problem has " + std::to_string(L.equations()) + " equations for " +

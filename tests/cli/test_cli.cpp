@@ -43,7 +43,8 @@ std::string slurp(const std::filesystem::path& p) {
 CliRun quell(const std::string& args, const std::string& stdin_from = "") {
   static int counter = 0;
   const auto err_file = temp_dir() / ("stderr-" + std::to_string(counter++));
-  std::string cmd = std::string("'") + QUELL_BINARY + "' " + args + " 2>'" + err_file.string() + "'";
+  std::string cmd =
+      std::string("'") + QUELL_BINARY + "' " + args + " 2>'" + err_file.string() + "'";
   if (!stdin_from.empty()) cmd = stdin_from + " | " + cmd;
   CliRun r;
   FILE* p = popen(cmd.c_str(), "r");
@@ -80,13 +81,15 @@ TEST(Cli, ShaperDesignJsonContract) {
 TEST(Cli, DampedFrequencyIsConvertedExplicitly) {
   const CliRun a = quell("shaper design zv --damped-freq 1.9975 --zeta 0.05 --json");
   ASSERT_EQ(a.code, 0) << a.err;
-  EXPECT_NEAR(json::parse(a.out)["modes"][0]["frequency_hz"].get<double>(), 1.9975 / std::sqrt(1 - 0.0025), 1e-12);
+  EXPECT_NEAR(json::parse(a.out)["modes"][0]["frequency_hz"].get<double>(),
+              1.9975 / std::sqrt(1 - 0.0025), 1e-12);
   const CliRun both = quell("shaper design zv --freq 2 --damped-freq 2");
   EXPECT_EQ(both.code, 2);
 }
 
 TEST(Cli, EveryFamilyDesignsAndEiSaysSolverWhenDamped) {
-  for (const char* f : {"zv", "zvd", "zvdd", "zvddd", "mzv", "ei", "ei2", "ei3", "negzv", "negzvd", "negei", "umzv"}) {
+  for (const char* f : {"zv", "zvd", "zvdd", "zvddd", "mzv", "ei", "ei2", "ei3", "negzv", "negzvd",
+                        "negei", "umzv"}) {
     const CliRun r = quell(std::string("shaper design ") + f + " --freq 1.5 --zeta 0.05 --json");
     ASSERT_EQ(r.code, 0) << f << ": " << r.err;
     const json d = json::parse(r.out);
@@ -99,12 +102,14 @@ TEST(Cli, EveryFamilyDesignsAndEiSaysSolverWhenDamped) {
     EXPECT_EQ(d.contains("peak"), fam.rfind("neg", 0) == 0) << f;
     ASSERT_TRUE(d["constraints"].is_array()) << f;
     EXPECT_GE(d["constraints"].size(), 3u) << f;
-    for (const auto& c : d["constraints"]) EXPECT_LE(c["residual"].get<double>(), 1e-9) << f << " " << c["name"];
+    for (const auto& c : d["constraints"])
+      EXPECT_LE(c["residual"].get<double>(), 1e-9) << f << " " << c["name"];
   }
 }
 
 TEST(Cli, DesignPipesIntoAnalyze) {
-  const std::string design = std::string("'") + QUELL_BINARY + "' shaper design ei --freq 1 --vtol 0.05 --json";
+  const std::string design =
+      std::string("'") + QUELL_BINARY + "' shaper design ei --freq 1 --vtol 0.05 --json";
   const CliRun r = quell("shaper analyze --from - --freq 1 --json", design);
   ASSERT_EQ(r.code, 0) << r.err;
   const json a = json::parse(r.out);
@@ -128,7 +133,8 @@ TEST(Cli, AnalyzeFromFileAndImpulseListAgree) {
   EXPECT_NEAR(json::parse(a.out)["insensitivity"]["width"].get<double>(), 0.0637, 5e-5);
   EXPECT_EQ(json::parse(a.out)["insensitivity"], json::parse(b.out)["insensitivity"]);
   const auto svg = temp_dir() / "sens.svg";
-  const CliRun c = quell("shaper analyze --impulses \"0:0.5,0.5:0.5\" --freq 1 --svg '" + svg.string() + "'");
+  const CliRun c =
+      quell("shaper analyze --impulses \"0:0.5,0.5:0.5\" --freq 1 --svg '" + svg.string() + "'");
   ASSERT_EQ(c.code, 0) << c.err;
   EXPECT_THAT(slurp(svg), HasSubstr("<svg"));
 }
@@ -145,7 +151,7 @@ TEST(Cli, BadInputExitsTwoAndNamesTheParameter) {
   EXPECT_THAT(fam.err, HasSubstr("family = 'zz' is not one of"));
   EXPECT_EQ(quell("shaper analyze --impulses \"0:1,-1:1\" --freq 1").code, 2);
   EXPECT_EQ(quell("shaper analyze --impulses \"0:1,oops\" --freq 1").code, 2);
-  EXPECT_EQ(quell("shaper design zv").code, 2);  // no frequency
+  EXPECT_EQ(quell("shaper design zv").code, 2);                               // no frequency
   EXPECT_EQ(quell("profile scurve --distance 1 --vmax 1 --amax 1").code, 2);  // no jerk
   EXPECT_EQ(quell("no-such-command").code, 2);
 }
@@ -171,8 +177,9 @@ TEST(Cli, NoSolutionExitsOne) {
 }
 
 TEST(Cli, HelpEverywhereExitsZero) {
-  for (const char* args : {"--help", "shaper --help", "shaper design --help", "shaper analyze --help",
-                           "profile --help", "evaluate --help", "demo --help"}) {
+  for (const char* args :
+       {"--help", "shaper --help", "shaper design --help", "shaper analyze --help",
+        "profile --help", "evaluate --help", "demo --help"}) {
     const CliRun r = quell(args);
     EXPECT_EQ(r.code, 0) << args;
     EXPECT_THAT(r.out, HasSubstr("Usage")) << args;
@@ -181,13 +188,16 @@ TEST(Cli, HelpEverywhereExitsZero) {
 
 TEST(Cli, ProfileJsonAndCsv) {
   const auto csv = temp_dir() / "move.csv";
-  const CliRun r = quell("profile trapezoidal --distance 3 --vmax 2 --amax 2 --freq 1 --json --csv '" + csv.string() + "' --rate 100");
+  const CliRun r =
+      quell("profile trapezoidal --distance 3 --vmax 2 --amax 2 --freq 1 --json --csv '" +
+            csv.string() + "' --rate 100");
   ASSERT_EQ(r.code, 0) << r.err;
   const json d = json::parse(r.out);
   EXPECT_EQ(d["schema"], "quell.profile/1");
   EXPECT_DOUBLE_EQ(d["duration_s"].get<double>(), 2.5);
   EXPECT_DOUBLE_EQ(d["metrics"]["m1"].get<double>(), 1.0);  // report Eq. 7, FIG. 70 case
-  EXPECT_DOUBLE_EQ(d["metrics"]["m2"].get<double>(), 1.5);  // Eq. 8 (the report prints 3: DIGEST §3)
+  EXPECT_DOUBLE_EQ(d["metrics"]["m2"].get<double>(),
+                   1.5);  // Eq. 8 (the report prints 3: DIGEST §3)
   const std::string text = slurp(csv);
   EXPECT_EQ(text.substr(0, text.find('\n')), "t_s,x_m,v_m_s,a_m_s2,j_m_s3");
   EXPECT_THAT(text, HasSubstr("\n2.5,3,0,0,0\n"));
@@ -201,7 +211,8 @@ TEST(Cli, EvaluateShapedBeatsUnshaped) {
   const json ju = json::parse(u.out), js = json::parse(s.out);
   EXPECT_EQ(js["schema"], "quell.evaluation/1");
   EXPECT_EQ(js["conditions"]["shaper"], "zvd");
-  EXPECT_LT(js["contour_error_m"]["rms"].get<double>(), 0.5 * ju["contour_error_m"]["rms"].get<double>());
+  EXPECT_LT(js["contour_error_m"]["rms"].get<double>(),
+            0.5 * ju["contour_error_m"]["rms"].get<double>());
   EXPECT_LT(js["residual_m"]["max"].get<double>(), 1e-6);
   EXPECT_GT(ju["residual_m"]["max"].get<double>(), 1e-2);
   EXPECT_EQ(quell("evaluate --shape hexagon").code, 2);
@@ -213,8 +224,8 @@ TEST(Cli, DemoWritesItsPlotsAndTable) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("circle"));
   EXPECT_THAT(r.out, HasSubstr("square"));
-  for (const char* f : {"circle_r1.svg", "circle_r1.5.svg", "square_r1.svg", "square_r1.5.svg", "sensitivity.svg",
-                        "circle_r1_error.svg", "square_r1.5_error.svg"}) {
+  for (const char* f : {"circle_r1.svg", "circle_r1.5.svg", "square_r1.svg", "square_r1.5.svg",
+                        "sensitivity.svg", "circle_r1_error.svg", "square_r1.5_error.svg"}) {
     const std::string svg = slurp(out / f);
     EXPECT_THAT(svg, HasSubstr("</svg>")) << f;
     EXPECT_THAT(svg, HasSubstr("zvd")) << f;
@@ -229,8 +240,11 @@ TEST(Cli, DemoWritesItsPlotsAndTable) {
     ASSERT_EQ(un["conditions"]["shaper"], "unshaped");
     for (std::size_t j = i + 1; j < i + 3; ++j) {
       const auto& sh = d["results"][j];
-      EXPECT_LT(sh["contour_error_m"]["max"].get<double>(), un["contour_error_m"]["max"].get<double>()) << sh["label"];
-      EXPECT_LT(sh["residual_m"]["max"].get<double>(), 0.1 * un["residual_m"]["max"].get<double>()) << sh["label"];
+      EXPECT_LT(sh["contour_error_m"]["max"].get<double>(),
+                un["contour_error_m"]["max"].get<double>())
+          << sh["label"];
+      EXPECT_LT(sh["residual_m"]["max"].get<double>(), 0.1 * un["residual_m"]["max"].get<double>())
+          << sh["label"];
     }
   }
   EXPECT_EQ(std::filesystem::exists(out / "demo.json.tmp"), false);
@@ -245,7 +259,8 @@ TEST(Cli, TwoModesDirectAndConvolved) {
   ASSERT_EQ(s["impulses"].size(), 5u);
   ASSERT_EQ(s["modes"].size(), 2u);
   EXPECT_NEAR(s["duration_s"].get<double>(), 4.0 / 3.25, 1e-12);  // Eq. 12
-  const std::string design = std::string("'") + QUELL_BINARY + "' shaper design zvd --freq 1 --freq 2.25 --multi direct --json";
+  const std::string design = std::string("'") + QUELL_BINARY +
+                             "' shaper design zvd --freq 1 --freq 2.25 --multi direct --json";
   const CliRun a = quell("shaper analyze --from - --freq 1 --freq 2.25 --json", design);
   ASSERT_EQ(a.code, 0) << a.err;
   const json an = json::parse(a.out);
@@ -261,8 +276,9 @@ TEST(Cli, TwoModesDirectAndConvolved) {
 
 TEST(Cli, LowPassInSeriesAndHighModeCurve) {
   const auto svg = temp_dir() / "high.svg";
-  const CliRun r = quell("shaper design negei --freq 1 --peak 1 --lowpass 1:12:13 --lowpass-rate 100 --svg '" +
-                         svg.string() + "' --json");
+  const CliRun r =
+      quell("shaper design negei --freq 1 --peak 1 --lowpass 1:12:13 --lowpass-rate 100 --svg '" +
+            svg.string() + "' --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const json d = json::parse(r.out);
   ASSERT_TRUE(d.contains("lowpass"));

@@ -19,7 +19,8 @@ std::string message_of(void (*f)()) {
 }
 
 TEST(Validate, PositiveNamesFunctionParameterValueUnitAndRule) {
-  auto msg = message_of([] { quell::require_positive("shaping::design_zv", "frequency_hz", -3.0, "Hz"); });
+  auto msg =
+      message_of([] { quell::require_positive("shaping::design_zv", "frequency_hz", -3.0, "Hz"); });
   EXPECT_EQ(msg, "shaping::design_zv: frequency_hz = -3 Hz must be finite and > 0");
 }
 

@@ -58,14 +58,18 @@ TEST(Simulate, StepResponsesMatchTheAnalyticFormsAtAnyStepSize) {
       const double f = 1.3, z = 0.07, w = kTwoPi * f;
       AxisModel m{{{f, z, 1.0}}, form};
       const Signal y = simulate(m, step_command(dt, 400));
-      auto step = [&](double t) { return form == ModeForm::kSpringOnly ? step_spring(w, z, t) : step_spring_damper(w, z, t); };
+      auto step = [&](double t) {
+        return form == ModeForm::kSpringOnly ? step_spring(w, z, t) : step_spring_damper(w, z, t);
+      };
       for (std::size_t k = 2; k < y.size(); k += 37) {
-        // Response to a unit ramp over [0, dt]: (1/dt) * integral of the step response over [t - dt, t].
+        // Response to a unit ramp over [0, dt]: (1/dt) * integral of the step response over [t -
+        // dt, t].
         const double t = y.time_s(k);
         double integral = 0;
         const int n = 2000;
         for (int i = 0; i < n; ++i) integral += step(t - dt + (i + 0.5) * dt / n) * dt / n;
-        EXPECT_NEAR(y.values[k], integral / dt, 1e-7) << "form " << to_string(form) << " dt " << dt << " k " << k;
+        EXPECT_NEAR(y.values[k], integral / dt, 1e-7)
+            << "form " << to_string(form) << " dt " << dt << " k " << k;
       }
     }
   }
@@ -94,7 +98,8 @@ TEST(Simulate, ShapedStepResidualMatchesAnalyticResidual) {
         const std::size_t n = shaped.size();
         const double unshaped = residual_amplitude(m, step_command(dt, n));
         const double sim = residual_amplitude(m, shaped) / unshaped;
-        const double analytic = shaping::residual_vibration(s, f, z) * std::exp(z * kTwoPi * f * s.last_time_s());
+        const double analytic =
+            shaping::residual_vibration(s, f, z) * std::exp(z * kTwoPi * f * s.last_time_s());
         EXPECT_NEAR(sim, analytic, 1e-6);
       }
     }
@@ -121,7 +126,8 @@ TEST(Simulate, MultiModeAxisIsTheWeightedSumOfItsModes) {
   AxisModel b{{{3.7, 0.1, 1.0}}, ModeForm::kSpringDamper};
   AxisModel ab{{{1.0, 0.02, 0.3}, {3.7, 0.1, 0.7}}, ModeForm::kSpringDamper};
   const Signal ya = simulate(a, u), yb = simulate(b, u), yab = simulate(ab, u);
-  for (std::size_t k = 0; k < u.size(); ++k) ASSERT_NEAR(yab.values[k], 0.3 * ya.values[k] + 0.7 * yb.values[k], 1e-12);
+  for (std::size_t k = 0; k < u.size(); ++k)
+    ASSERT_NEAR(yab.values[k], 0.3 * ya.values[k] + 0.7 * yb.values[k], 1e-12);
 }
 
 TEST(Simulate, RejectsBadModels) {

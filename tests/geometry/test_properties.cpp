@@ -27,7 +27,9 @@ double uniform(std::mt19937& rng, double lo, double hi) {
   return std::uniform_real_distribution<double>(lo, hi)(rng);
 }
 
-Point unit(double angle) { return Point(std::cos(angle), std::sin(angle)); }
+Point unit(double angle) {
+  return Point(std::cos(angle), std::sin(angle));
+}
 
 // 1..6 segments: lines of length 0.05..1 m in any direction, arcs of radius 0.05..1 m around a
 // centre in any direction with any sweep 0.01 <= |sweep| <= 2 pi. May self-intersect.

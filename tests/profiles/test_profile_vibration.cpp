@@ -46,7 +46,9 @@ double residual(const MoveProfile& p, double frequency_hz) {
   return std::abs(sum) * w / p.peak_acceleration_m_s2();
 }
 
-Complex z(double w, double t) { return std::polar(1.0, -w * t); }
+Complex z(double w, double t) {
+  return std::polar(1.0, -w * t);
+}
 
 /// The same quantity in closed form from the event times (derivation in profile.hpp):
 /// trapezoid |(1 - z^t1)(1 - z^t2)|; S-curve j/(w a) |(1 - z^t0)(1 - z^t1)(1 - z^t2)|;

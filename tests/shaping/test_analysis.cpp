@@ -59,7 +59,8 @@ TEST(ResidualVibration, UnshapedStepIsOneAndGainIsDividedOut) {
 TEST(ResidualVibration, UndampedTwoImpulseClosedForm) {
   // Two equal impulses dt apart: V = |cos(w dt / 2)|.
   ImpulseSequence s({{0.0, 0.5}, {0.2, 0.5}});
-  for (double f : {0.3, 1.0, 2.5, 4.0}) EXPECT_NEAR(residual_vibration(s, f, 0.0), std::abs(std::cos(quell::kPi * f * 0.2)), 1e-14);
+  for (double f : {0.3, 1.0, 2.5, 4.0})
+    EXPECT_NEAR(residual_vibration(s, f, 0.0), std::abs(std::cos(quell::kPi * f * 0.2)), 1e-14);
 }
 
 TEST(ResidualVibration, RejectsBadMode) {
@@ -97,7 +98,8 @@ TEST(FrequencyResponse, ZvAttenuatesASinusoidByCosine) {
   // ZV undamped at f: S(iw) = (1 + exp(-i w T/2)) / 2, |S| = |cos(pi fc / (2 f))|.
   const ImpulseSequence s = zv(2.0, 0.0);
   for (double fc : {0.1, 0.5, 1.0, 2.0})
-    EXPECT_NEAR(std::abs(frequency_response(s, fc)), std::abs(std::cos(quell::kPi * fc / 4.0)), 1e-14);
+    EXPECT_NEAR(std::abs(frequency_response(s, fc)), std::abs(std::cos(quell::kPi * fc / 4.0)),
+                1e-14);
 }
 
 TEST(SensitivityCurve, EndpointsAndValidation) {
@@ -117,7 +119,8 @@ TEST(ResidualSlope, MatchesCentralDifferences) {
     SCOPED_TRACE("seed 17 case " + std::to_string(c));
     ImpulseSequence s({{0.0, a(rng)}, {t(rng), a(rng)}, {t(rng), a(rng)}});
     const double fz = f(rng), zz = z(rng), h = 1e-5 * fz;
-    const double fd = (residual_vibration(s, fz + h, zz) - residual_vibration(s, fz - h, zz)) / (2 * h) * fz;
+    const double fd =
+        (residual_vibration(s, fz + h, zz) - residual_vibration(s, fz - h, zz)) / (2 * h) * fz;
     EXPECT_NEAR(residual_slope(s, fz, zz), fd, 1e-6);
   }
   // A hump: EI's slope at the modelling frequency is zero.

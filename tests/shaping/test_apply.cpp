@@ -12,9 +12,11 @@ using quell::Signal;
 TEST(Apply, ShapedStepEndsAtTheSameValue) {
   Signal step{0.0, 1e-3, std::vector<double>(100, 1.0)};
   step.values[0] = 0.0;
-  for (const ImpulseSequence& s : {zv(3.0, 0.1), zvd(1.7, 0.0), ei3_undamped(2.3, 0.05), mzv(5.0, 0.2)}) {
+  for (const ImpulseSequence& s :
+       {zv(3.0, 0.1), zvd(1.7, 0.0), ei3_undamped(2.3, 0.05), mzv(5.0, 0.2)}) {
     const Signal out = apply(s, step);
-    EXPECT_EQ(out.size(), step.size() + static_cast<std::size_t>(std::ceil(s.last_time_s() / 1e-3 - 1e-9)));
+    EXPECT_EQ(out.size(),
+              step.size() + static_cast<std::size_t>(std::ceil(s.last_time_s() / 1e-3 - 1e-9)));
     EXPECT_NEAR(out.values.back(), 1.0, 1e-14);
     EXPECT_NEAR(out.values.front(), 0.0, 1e-14);
   }
@@ -35,7 +37,8 @@ TEST(Apply, ExactForImpulsesBetweenSamplesOnPiecewiseLinearCommands) {
   const Signal out = apply(s, u);
   for (std::size_t k = 0; k < out.size(); ++k) {
     double expect = 0;
-    for (const Impulse& imp : s.impulses()) expect += imp.amplitude * exact_u(out.time_s(k) - imp.time_s);
+    for (const Impulse& imp : s.impulses())
+      expect += imp.amplitude * exact_u(out.time_s(k) - imp.time_s);
     ASSERT_NEAR(out.values[k], expect, 1e-12) << "sample " << k;
   }
 }

@@ -15,7 +15,8 @@ namespace {
 // Largest residual on a fine grid of ratios in [lo, hi] around f.
 double max_residual(const ImpulseSequence& s, double f, double zeta, double lo, double hi) {
   double m = 0;
-  for (int k = 0; k <= 4000; ++k) m = std::max(m, residual_vibration(s, f * (lo + (hi - lo) * k / 4000.0), zeta));
+  for (int k = 0; k <= 4000; ++k)
+    m = std::max(m, residual_vibration(s, f * (lo + (hi - lo) * k / 4000.0), zeta));
   return m;
 }
 double d_residual_df(const ImpulseSequence& s, double f, double zeta) {
@@ -50,7 +51,8 @@ TEST(ZvFamily, PropertyZeroVibrationAndZeroDerivativesAtTheMode) {
   std::uniform_real_distribution<double> fd(0.1, 200.0), zd(0.0, 0.6);
   for (int c = 0; c < 300; ++c) {
     const double f = fd(rng), z = zd(rng);
-    SCOPED_TRACE("seed 7 case " + std::to_string(c) + " f=" + std::to_string(f) + " zeta=" + std::to_string(z));
+    SCOPED_TRACE("seed 7 case " + std::to_string(c) + " f=" + std::to_string(f) +
+                 " zeta=" + std::to_string(z));
     for (int n = 0; n <= 3; ++n) {
       const ImpulseSequence s = zv_derivative(f, z, n);
       EXPECT_NEAR(s.gain(), 1.0, 1e-14);
@@ -74,7 +76,8 @@ TEST(Mzv, HalfPeriodDecayIsTheFirmwareMistake) {
   const double td = 1.0 / (f * std::sqrt(1 - z * z));
   const double a1 = 1 - 1 / std::sqrt(2.0), a2 = std::sqrt(2.0) - 1;
   const double sum = a1 + a2 * k_wrong + a1 * k_wrong * k_wrong;
-  ImpulseSequence wrong({{0, a1 / sum}, {0.375 * td, a2 * k_wrong / sum}, {0.75 * td, a1 * k_wrong * k_wrong / sum}});
+  ImpulseSequence wrong(
+      {{0, a1 / sum}, {0.375 * td, a2 * k_wrong / sum}, {0.75 * td, a1 * k_wrong * k_wrong / sum}});
   EXPECT_GT(residual_vibration(wrong, f, z), 0.01);
   EXPECT_LT(residual_vibration(mzv(f, z), f, z), 1e-12);
 }

@@ -15,7 +15,9 @@ TEST(HumpEi, UndampedSolutionIsTheClosedForm) {
     SCOPED_TRACE("humps " + std::to_string(q));
     auto sol = solve_hump_ei(q, 1.0, 0.0, 0.05);
     ASSERT_TRUE(sol) << sol.error().reason;
-    const ImpulseSequence ref = q == 1 ? ei_undamped(1.0, 0.05) : q == 2 ? ei2_undamped(1.0, 0.05) : ei3_undamped(1.0, 0.05);
+    const ImpulseSequence ref = q == 1   ? ei_undamped(1.0, 0.05)
+                                : q == 2 ? ei2_undamped(1.0, 0.05)
+                                         : ei3_undamped(1.0, 0.05);
     ASSERT_EQ(sol->sequence.size(), ref.size());
     for (std::size_t i = 0; i < ref.size(); ++i) {
       EXPECT_NEAR(sol->sequence[i].amplitude, ref[i].amplitude, 1e-10);
@@ -48,7 +50,8 @@ TEST(HumpEi, PropertyDampedSolutionsMeetEveryConstraint) {
   for (int c = 0; c < 30; ++c) {
     const int q = 1 + c % 3;
     const double z = zd(rng), v = vd(rng), f = fd(rng);
-    SCOPED_TRACE("seed 11 case " + std::to_string(c) + " humps " + std::to_string(q) + " zeta " + std::to_string(z) + " V " + std::to_string(v));
+    SCOPED_TRACE("seed 11 case " + std::to_string(c) + " humps " + std::to_string(q) + " zeta " +
+                 std::to_string(z) + " V " + std::to_string(v));
     auto sol = solve_hump_ei(q, f, z, v);
     ASSERT_TRUE(sol) << sol.error().reason;
     const ImpulseSequence& s = sol->sequence;
@@ -64,7 +67,8 @@ TEST(HumpEi, PropertyDampedSolutionsMeetEveryConstraint) {
     }
     // Independent check: nowhere between the outer zeros does the residual exceed V.
     const double lo = sol->zero_ratios.front(), hi = sol->zero_ratios.back();
-    for (int k = 0; k <= 500; ++k) EXPECT_LE(residual_vibration(s, f * (lo + (hi - lo) * k / 500.0), z), v * (1 + 1e-6));
+    for (int k = 0; k <= 500; ++k)
+      EXPECT_LE(residual_vibration(s, f * (lo + (hi - lo) * k / 500.0), z), v * (1 + 1e-6));
   }
 }
 
@@ -99,9 +103,12 @@ TEST(MultiHumpEi, EquirippleClosedFormMatchesTheOneToThreeHumpForms) {
   for (double v : {0.03, 0.05, 0.12}) {
     for (int q = 1; q <= 3; ++q) {
       const ImpulseSequence a = ei_multi_hump_undamped(1.0, v, q);
-      const ImpulseSequence b = q == 1 ? ei_undamped(1.0, v) : q == 2 ? ei2_undamped(1.0, v) : ei3_undamped(1.0, v);
+      const ImpulseSequence b = q == 1   ? ei_undamped(1.0, v)
+                                : q == 2 ? ei2_undamped(1.0, v)
+                                         : ei3_undamped(1.0, v);
       ASSERT_EQ(a.size(), b.size());
-      for (std::size_t i = 0; i < a.size(); ++i) EXPECT_NEAR(a[i].amplitude, b[i].amplitude, 1e-12) << "Q " << q;
+      for (std::size_t i = 0; i < a.size(); ++i)
+        EXPECT_NEAR(a[i].amplitude, b[i].amplitude, 1e-12) << "Q " << q;
     }
   }
 }
@@ -120,7 +127,8 @@ TEST(MultiHumpEi, AnyNumberOfHumpsUndampedAndDamped) {
     last = band->width;
     double peak = 0;
     for (int k = 0; k <= 4000; ++k)
-      peak = std::max(peak, residual_vibration(s, 2.0 * (band->low + (band->high - band->low) * k / 4000.0), 0.0));
+      peak = std::max(peak, residual_vibration(
+                                s, 2.0 * (band->low + (band->high - band->low) * k / 4000.0), 0.0));
     EXPECT_NEAR(peak, 0.05, 2e-9);
     ShaperSpec sp = spec(2.0, 0.08, 0.05);
     sp.humps = q;
@@ -142,7 +150,8 @@ TEST(MultiHumpEi, FeaturesAreTheZerosAndHumpsOfTheCurve) {
       if (j > 0) {
         EXPECT_LT(r, f.lower[j - 1]);
       }
-      EXPECT_EQ(f.lower_is_zero[j], (q % 2 == 1) == (j % 2 == 0));  // alternate; zero first for odd Q
+      EXPECT_EQ(f.lower_is_zero[j],
+                (q % 2 == 1) == (j % 2 == 0));  // alternate; zero first for odd Q
       for (double rr : {r, 2.0 - r}) {
         if (f.lower_is_zero[j]) {
           EXPECT_LT(residual_vibration(s, rr, 0.0), 1e-12);

@@ -16,7 +16,8 @@ TEST(LowPass, ReportExampleCutsHighModesAndKeepsTheLowMode) {
   EXPECT_NEAR(lp.filter.gain(), 1.0, 1e-14);
   EXPECT_NEAR(lp.delay_s, 0.06, 1e-15);
   // Linear phase: symmetric taps.
-  for (std::size_t k = 0; k < 13; ++k) EXPECT_NEAR(lp.filter[k].amplitude, lp.filter[12 - k].amplitude, 1e-15);
+  for (std::size_t k = 0; k < 13; ++k)
+    EXPECT_NEAR(lp.filter[k].amplitude, lp.filter[12 - k].amplitude, 1e-15);
   const auto neg = solve_negative(NegativeKind::kEi, 1.0, 0.0, 1.0, 0.05);
   ASSERT_TRUE(neg);
   const ImpulseSequence series = convolve(neg->sequence, lp.filter);

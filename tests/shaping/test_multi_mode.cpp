@@ -11,8 +11,10 @@ using namespace quell::shaping;
 
 namespace {
 double vector_derivative_magnitude(const ImpulseSequence& s, double f, double zeta) {
-  // |sum A_i t_i exp(zeta w t_i) exp(i w_d t_i)|: zero when the vibration's frequency derivative is.
-  const double w = 2 * 3.141592653589793 * f, wd = w * std::sqrt(1 - zeta * zeta), tn = s.last_time_s();
+  // |sum A_i t_i exp(zeta w t_i) exp(i w_d t_i)|: zero when the vibration's frequency derivative
+  // is.
+  const double w = 2 * 3.141592653589793 * f, wd = w * std::sqrt(1 - zeta * zeta),
+               tn = s.last_time_s();
   double c = 0, sn = 0;
   for (const Impulse& i : s.impulses()) {
     const double e = i.amplitude * i.time_s * std::exp(-zeta * w * (tn - i.time_s));
@@ -63,8 +65,8 @@ TEST(TwoMode, DampedDirectSolutionsAndTheEq14Fit) {
   std::uniform_real_distribution<double> rd(1.15, 2.9), zd(0.0, 0.15), fd(0.5, 20.0);
   for (int c = 0; c < 40; ++c) {
     const double f1 = fd(rng), r = rd(rng), z1 = zd(rng), z2 = zd(rng);
-    SCOPED_TRACE("seed 31 case " + std::to_string(c) + " r " + std::to_string(r) + " z " + std::to_string(z1) + "," +
-                 std::to_string(z2));
+    SCOPED_TRACE("seed 31 case " + std::to_string(c) + " r " + std::to_string(r) + " z " +
+                 std::to_string(z1) + "," + std::to_string(z2));
     for (int d : {0, 1}) {
       auto sol = solve_two_mode_direct({f1, z1}, {r * f1, z2}, d);
       ASSERT_TRUE(sol) << sol.error().reason;
@@ -99,17 +101,22 @@ TEST(TwoMode, DampedDirectSolutionsAndTheEq14Fit) {
 TEST(MultiModeDesign, ConvolveAndDirectThroughDesign) {
   ShaperSpec sp;
   sp.vtol = 0.05;
-  auto conv = design(Family::kEi, {{1.0, 0.02}, {3.0, 0.05}, {7.0, 0.01}}, MultiMode::kConvolve, sp);
+  auto conv =
+      design(Family::kEi, {{1.0, 0.02}, {3.0, 0.05}, {7.0, 0.01}}, MultiMode::kConvolve, sp);
   ASSERT_TRUE(conv) << conv.error().reason;
   EXPECT_EQ(conv->modes.size(), 3u);
-  for (const auto& m : conv->modes) EXPECT_LE(residual_vibration(conv->sequence, m.frequency_hz, m.zeta), 0.05 + 1e-9);
+  for (const auto& m : conv->modes)
+    EXPECT_LE(residual_vibration(conv->sequence, m.frequency_hz, m.zeta), 0.05 + 1e-9);
   for (const auto& c : conv->checks) EXPECT_LE(c.residual, 1e-9) << c.name;
   auto direct = design(Family::kZvd, {{1.0, 0.0}, {2.25, 0.0}}, MultiMode::kDirect, sp);
   ASSERT_TRUE(direct);
   EXPECT_EQ(direct->method, Method::kClosedForm);
-  EXPECT_THROW((void)design(Family::kEi, {{1.0, 0.0}, {2.0, 0.0}}, MultiMode::kDirect, sp), std::invalid_argument);
-  EXPECT_THROW((void)design(Family::kZv, {{1.0, 0.0}, {2.0, 0.0}, {3.0, 0.0}}, MultiMode::kDirect, sp),
+  EXPECT_THROW((void)design(Family::kEi, {{1.0, 0.0}, {2.0, 0.0}}, MultiMode::kDirect, sp),
                std::invalid_argument);
-  EXPECT_THROW((void)design(Family::kZv, std::vector<Mode>{}, MultiMode::kConvolve, sp), std::invalid_argument);
+  EXPECT_THROW(
+      (void)design(Family::kZv, {{1.0, 0.0}, {2.0, 0.0}, {3.0, 0.0}}, MultiMode::kDirect, sp),
+      std::invalid_argument);
+  EXPECT_THROW((void)design(Family::kZv, std::vector<Mode>{}, MultiMode::kConvolve, sp),
+               std::invalid_argument);
   EXPECT_THROW(parse_multi_mode("both"), std::invalid_argument);
 }

@@ -31,7 +31,8 @@ TEST(NegativeZv, UndampedAnalyticSolutionEq6) {
   EXPECT_NEAR(p1.duration_s(), 0.29, 0.005);
   EXPECT_LT(residual_vibration(p1, 1.0, 0.0), 1e-14);
   EXPECT_NEAR(width5(p1, 1.0, 0.0), 0.055, 0.002);
-  const double l3 = negative_zv_undamped(1.0, 3.0).duration_s(), l5 = negative_zv_undamped(1.0, 5.0).duration_s();
+  const double l3 = negative_zv_undamped(1.0, 3.0).duration_s(),
+               l5 = negative_zv_undamped(1.0, 5.0).duration_s();
   EXPECT_NEAR(p1.duration_s() - l3, 0.116, 0.001);
   EXPECT_NEAR(l3 - l5, 0.037, 0.001);
   EXPECT_EQ(p1[1].amplitude, -2.0);
@@ -49,8 +50,9 @@ TEST(NegativeShapers, SolverReproducesTables1To4) {
       if (kind != NegativeKind::kEi && vtol != 0.05) continue;
       for (double p : {1.0, 2.0, 3.0}) {
         for (double z : {0.0, 0.05, 0.1, 0.15, 0.2}) {
-          SCOPED_TRACE("kind " + std::to_string(static_cast<int>(kind)) + " V " + std::to_string(vtol) + " P " +
-                       std::to_string(p) + " zeta " + std::to_string(z));
+          SCOPED_TRACE("kind " + std::to_string(static_cast<int>(kind)) + " V " +
+                       std::to_string(vtol) + " P " + std::to_string(p) + " zeta " +
+                       std::to_string(z));
           auto sol = solve_negative(kind, 1.3, z, p, vtol);
           ASSERT_TRUE(sol) << sol.error().reason;
           const auto fit = negative_table_fit(kind, 1.3, z, p, vtol);
@@ -58,7 +60,8 @@ TEST(NegativeShapers, SolverReproducesTables1To4) {
           const double td = quell::damped_period_s(1.3, z);
           ASSERT_EQ(sol->sequence.size(), fit->size());
           for (std::size_t i = 0; i < fit->size(); ++i) {
-            EXPECT_NEAR(sol->sequence[i].time_s / td, (*fit)[i].time_s / td, vtol == 0.05 ? 4e-4 : 7e-4)
+            EXPECT_NEAR(sol->sequence[i].time_s / td, (*fit)[i].time_s / td,
+                        vtol == 0.05 ? 4e-4 : 7e-4)
                 << "t" << i + 1;
             EXPECT_EQ(sol->sequence[i].amplitude, (*fit)[i].amplitude);
           }
@@ -71,11 +74,15 @@ TEST(NegativeShapers, SolverReproducesTables1To4) {
 TEST(NegativeShapers, PublishedInsensitivities) {
   // Report: negative ZVD P = 1: 0.253 ("factor of 4.6 more than the negative ZV");
   // negative EI V = 5%: P = 1 0.352, P = 3 0.333 (text after Table 4).
-  EXPECT_NEAR(width5(solve_negative(NegativeKind::kZvd, 1.0, 0.0, 1.0)->sequence, 1.0, 0.0), 0.253, 0.001);
-  EXPECT_NEAR(width5(solve_negative(NegativeKind::kEi, 1.0, 0.0, 1.0)->sequence, 1.0, 0.0), 0.352, 0.001);
-  EXPECT_NEAR(width5(solve_negative(NegativeKind::kEi, 1.0, 0.0, 3.0)->sequence, 1.0, 0.0), 0.333, 0.001);
+  EXPECT_NEAR(width5(solve_negative(NegativeKind::kZvd, 1.0, 0.0, 1.0)->sequence, 1.0, 0.0), 0.253,
+              0.001);
+  EXPECT_NEAR(width5(solve_negative(NegativeKind::kEi, 1.0, 0.0, 1.0)->sequence, 1.0, 0.0), 0.352,
+              0.001);
+  EXPECT_NEAR(width5(solve_negative(NegativeKind::kEi, 1.0, 0.0, 3.0)->sequence, 1.0, 0.0), 0.333,
+              0.001);
   // "The length of the negative ZVD shaper is only 68% of the positive ZVD when P = 1."
-  EXPECT_NEAR(solve_negative(NegativeKind::kZvd, 1.0, 0.0, 1.0)->sequence.duration_s() / 1.0, 0.68, 0.005);
+  EXPECT_NEAR(solve_negative(NegativeKind::kZvd, 1.0, 0.0, 1.0)->sequence.duration_s() / 1.0, 0.68,
+              0.005);
 }
 
 TEST(NegativeShapers, PropertyRandomPeaksAndDampingMeetEveryConstraint) {
@@ -85,8 +92,8 @@ TEST(NegativeShapers, PropertyRandomPeaksAndDampingMeetEveryConstraint) {
   for (int c = 0; c < 60; ++c) {
     const Family fam = c % 3 == 0 ? Family::kNegZv : c % 3 == 1 ? Family::kNegZvd : Family::kNegEi;
     const double p = pd(rng), z = zd(rng), f = fd(rng), v = vd(rng);
-    SCOPED_TRACE("seed 99 case " + std::to_string(c) + " " + std::string(to_string(fam)) + " P " + std::to_string(p) +
-                 " zeta " + std::to_string(z) + " V " + std::to_string(v));
+    SCOPED_TRACE("seed 99 case " + std::to_string(c) + " " + std::string(to_string(fam)) + " P " +
+                 std::to_string(p) + " zeta " + std::to_string(z) + " V " + std::to_string(v));
     auto s = design(fam, spec(f, z, p, v));
     ASSERT_TRUE(s) << s.error().reason;
     for (const ConstraintCheck& ch : s->checks) EXPECT_LE(ch.residual, 1e-9) << ch.name;
@@ -107,7 +114,8 @@ TEST(NegativeShapers, ClosedFormAndSolverAgreeUndamped) {
   auto solved = solve_negative(NegativeKind::kZv, 2.0, 0.0, 1.7);
   ASSERT_TRUE(solved);
   const ImpulseSequence closed = negative_zv_undamped(2.0, 1.7);
-  for (std::size_t i = 0; i < 3; ++i) EXPECT_NEAR(solved->sequence[i].time_s, closed[i].time_s, 1e-12);
+  for (std::size_t i = 0; i < 3; ++i)
+    EXPECT_NEAR(solved->sequence[i].time_s, closed[i].time_s, 1e-12);
 }
 
 TEST(UnityMagnitudeZv, UndampedAndDamped) {

@@ -16,9 +16,9 @@
 
 #include <gtest/gtest.h>
 
-#include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <assimp/Importer.hpp>
 
 namespace {
 
@@ -28,7 +28,8 @@ namespace fs = std::filesystem;
 // every corner its facet's normal and joining compares normals too, so a tetrahedron keeps 12
 // vertices. Dropping the normals first (aiProcess_DropNormals runs before joining) leaves the
 // 4 shared points. Quell's geometry needs positions only; normals can be recomputed.
-constexpr unsigned int kImportFlags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_DropNormals;
+constexpr unsigned int kImportFlags =
+    aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_DropNormals;
 
 // After triangulation assimp 5.2 sets aiPrimitiveType_NGONEncodingFlag (0x10) next to
 // aiPrimitiveType_TRIANGLE on meshes that had polygons, so compare without that bit.
@@ -74,7 +75,7 @@ double enclosed_volume(const aiMesh& mesh) {
     const aiVector3D& a = mesh.mVertices[face.mIndices[0]];
     const aiVector3D& b = mesh.mVertices[face.mIndices[1]];
     const aiVector3D& c = mesh.mVertices[face.mIndices[2]];
-    const aiVector3D bxc = b ^ c;  // cross product
+    const aiVector3D bxc = b ^ c;           // cross product
     six_v += static_cast<double>(a * bxc);  // dot product
   }
   return six_v / 6.0;
@@ -173,7 +174,8 @@ TEST(SmokeAssimp, StlCornersStaySeparateWhenNormalsAreKept) {
   const fs::path file = dir.path() / "tetrahedron.stl";
   write_file(file, kTetrahedronStl);
   Assimp::Importer importer;
-  const aiScene* scene = importer.ReadFile(file.string(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices);
+  const aiScene* scene =
+      importer.ReadFile(file.string(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices);
   ASSERT_NE(scene, nullptr) << importer.GetErrorString();
   ASSERT_EQ(scene->mNumMeshes, 1u);
   EXPECT_TRUE(scene->mMeshes[0]->HasNormals());
@@ -210,7 +212,8 @@ TEST(SmokeAssimp, ImportsObjPyramidAndTriangulatesItsQuad) {
 
 TEST(SmokeAssimp, MissingFileIsReportedNotThrown) {
   Assimp::Importer importer;
-  const aiScene* scene = importer.ReadFile((fs::temp_directory_path() / "quell_no_such_mesh.stl").string(), kImportFlags);
+  const aiScene* scene = importer.ReadFile(
+      (fs::temp_directory_path() / "quell_no_such_mesh.stl").string(), kImportFlags);
   EXPECT_EQ(scene, nullptr);
   EXPECT_STRNE(importer.GetErrorString(), "");
 }

@@ -21,8 +21,8 @@
 
 namespace {
 
-constexpr double kRadius = 0.005;  // m, cylinder
-constexpr double kHeight = 0.05;   // m, cylinder, along its local z
+constexpr double kRadius = 0.005;                           // m, cylinder
+constexpr double kHeight = 0.05;                            // m, cylinder, along its local z
 constexpr double kBoxX = 0.02, kBoxY = 0.04, kBoxZ = 0.06;  // m, box side lengths
 
 // FCL distance between two convex primitives (other than the sphere pairs it solves in closed
@@ -51,7 +51,8 @@ double distance_between(const fcl::CollisionObjectd& a, const fcl::CollisionObje
   return fcl::distance(&a, &b, request, result);
 }
 
-bool collide(const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b, fcl::CollisionResultd* out = nullptr) {
+bool collide(const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b,
+             fcl::CollisionResultd* out = nullptr) {
   fcl::CollisionRequestd request;
   request.enable_contact = true;
   fcl::CollisionResultd result;

@@ -27,7 +27,7 @@ namespace {
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
 
-constexpr double kCx = 0.5, kCy = 0.5;  // m, obstacle centre
+constexpr double kCx = 0.5, kCy = 0.5;   // m, obstacle centre
 constexpr double kObstacleRadius = 0.2;  // m, the real obstacle
 // The validity checker keeps this much clearance from the obstacle. Together with the motion
 // validator's step h (below) it guarantees that a checked segment never enters the real disc:
@@ -40,13 +40,16 @@ constexpr double kCheckRadius = kObstacleRadius + kClearance;
 constexpr double kMotionStep = 0.0025;  // m
 constexpr std::uint_fast32_t kSeed = 20261213;
 
-double distance_to_centre(double x, double y) { return std::hypot(x - kCx, y - kCy); }
+double distance_to_centre(double x, double y) {
+  return std::hypot(x - kCx, y - kCy);
+}
 
 // Shortest distance from the obstacle centre to the segment (ax, ay)-(bx, by), in closed form.
 double segment_distance_to_centre(double ax, double ay, double bx, double by) {
   const double dx = bx - ax, dy = by - ay;
   const double len2 = dx * dx + dy * dy;
-  const double t = len2 > 0.0 ? std::clamp(((kCx - ax) * dx + (kCy - ay) * dy) / len2, 0.0, 1.0) : 0.0;
+  const double t =
+      len2 > 0.0 ? std::clamp(((kCx - ax) * dx + (kCy - ay) * dy) / len2, 0.0, 1.0) : 0.0;
   return distance_to_centre(ax + t * dx, ay + t * dy);
 }
 
@@ -58,7 +61,9 @@ double shortest_around_disc(double d, double r) {
   return 2.0 * tangent + r * arc_angle;
 }
 
-const double* xy(const ob::State* s) { return s->as<ob::RealVectorStateSpace::StateType>()->values; }
+const double* xy(const ob::State* s) {
+  return s->as<ob::RealVectorStateSpace::StateType>()->values;
+}
 
 TEST(SmokeOmpl, RrtConnectFindsAValidPathAroundTheDiscBoundedByIterations) {
   // Seed before OMPL creates any random number generator, or sampling is not reproducible.
@@ -75,10 +80,12 @@ TEST(SmokeOmpl, RrtConnectFindsAValidPathAroundTheDiscBoundedByIterations) {
   og::SimpleSetup ss(space);
   ss.setStateValidityChecker([&ss](const ob::State* s) {
     const double* p = xy(s);
-    return ss.getSpaceInformation()->satisfiesBounds(s) && distance_to_centre(p[0], p[1]) > kCheckRadius;
+    return ss.getSpaceInformation()->satisfiesBounds(s) &&
+           distance_to_centre(p[0], p[1]) > kCheckRadius;
   });
   // The resolution is a fraction of the space's maximum extent (the diagonal, sqrt(2) m).
-  ss.getSpaceInformation()->setStateValidityCheckingResolution(kMotionStep / space->getMaximumExtent());
+  ss.getSpaceInformation()->setStateValidityCheckingResolution(kMotionStep /
+                                                               space->getMaximumExtent());
   ss.setPlanner(std::make_shared<og::RRTConnect>(ss.getSpaceInformation()));
 
   ob::ScopedState<ob::RealVectorStateSpace> start(space), goal(space);
@@ -112,11 +119,13 @@ TEST(SmokeOmpl, RrtConnectFindsAValidPathAroundTheDiscBoundedByIterations) {
   EXPECT_EQ(xy(path.getState(path.getStateCount() - 1))[1], 0.9);
 
   // Every vertex valid; every segment, in closed form and finely sampled, outside the real disc.
-  const double guaranteed = std::sqrt(kCheckRadius * kCheckRadius - 0.25 * kMotionStep * kMotionStep);
+  const double guaranteed =
+      std::sqrt(kCheckRadius * kCheckRadius - 0.25 * kMotionStep * kMotionStep);
   ASSERT_GT(guaranteed, kObstacleRadius);
   std::size_t samples = 0;
   for (std::size_t i = 0; i < path.getStateCount(); ++i) {
-    EXPECT_TRUE(ss.getSpaceInformation()->isValid(path.getState(i))) << "vertex " << i << " seed " << kSeed;
+    EXPECT_TRUE(ss.getSpaceInformation()->isValid(path.getState(i)))
+        << "vertex " << i << " seed " << kSeed;
   }
   for (std::size_t i = 0; i + 1 < path.getStateCount(); ++i) {
     const double* a = xy(path.getState(i));
@@ -127,7 +136,8 @@ TEST(SmokeOmpl, RrtConnectFindsAValidPathAroundTheDiscBoundedByIterations) {
     for (std::size_t k = 0; k <= n; ++k) {
       const double t = static_cast<double>(k) / static_cast<double>(n);
       const double x = a[0] + t * (b[0] - a[0]), y = a[1] + t * (b[1] - a[1]);
-      ASSERT_GT(distance_to_centre(x, y), kObstacleRadius) << "segment " << i << " t " << t << " seed " << kSeed;
+      ASSERT_GT(distance_to_centre(x, y), kObstacleRadius)
+          << "segment " << i << " t " << t << " seed " << kSeed;
       ASSERT_TRUE(x >= 0.0 && x <= 1.0 && y >= 0.0 && y <= 1.0);
       ++samples;
     }

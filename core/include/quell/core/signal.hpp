@@ -20,7 +20,8 @@ struct Signal {
   /// Linear interpolation at time t; before the first sample it holds the first
   /// value, after the last it holds the last (a command at rest outside its record).
   [[nodiscard]] double at(double t_s) const;
-  /// Throws std::invalid_argument (naming `where`) unless dt > 0, t0 finite, values finite, non-empty.
+  /// Throws std::invalid_argument (naming `where`) unless dt > 0, t0 finite, values finite,
+  /// non-empty.
   void validate(std::string_view where, std::string_view name) const;
 };
 

@@ -11,7 +11,9 @@ inline constexpr double kPi = std::numbers::pi;
 inline constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
 /// Angular frequency in rad/s of a frequency in Hz.
-constexpr double rad_per_s(double frequency_hz) { return kTwoPi * frequency_hz; }
+constexpr double rad_per_s(double frequency_hz) {
+  return kTwoPi * frequency_hz;
+}
 
 /// Damped natural frequency f_d = f_n sqrt(1 - zeta^2), Hz.
 inline double damped_frequency_hz(double frequency_hz, double zeta) {

@@ -29,8 +29,7 @@ void require_non_negative(std::string_view where, std::string_view name, double 
                           std::string_view unit = "");
 /// Throws unless `lo < value < hi` (bounds excluded unless the flags say otherwise).
 void require_in_range(std::string_view where, std::string_view name, double value, double lo,
-                      bool lo_inclusive, double hi, bool hi_inclusive,
-                      std::string_view unit = "");
+                      bool lo_inclusive, double hi, bool hi_inclusive, std::string_view unit = "");
 /// Damping ratio: finite, 0 <= zeta < 1.
 void require_damping(std::string_view where, std::string_view name, double zeta);
 /// A count that must be at least `minimum`.

@@ -44,11 +44,11 @@ ContourStats summarize(std::vector<double> errors);
 /// Circle metrics of the first two axes of a response, over the window.
 struct CircleStats {
   double nominal_radius_m = 0.0;
-  double r_min_m = 0.0;             ///< min distance from the nominal centre
-  double r_max_m = 0.0;             ///< max distance from the nominal centre
-  double radius_envelope_m = 0.0;   ///< r_max - r_min about the nominal centre (report FIGS. 49-51)
+  double r_min_m = 0.0;            ///< min distance from the nominal centre
+  double r_max_m = 0.0;            ///< max distance from the nominal centre
+  double radius_envelope_m = 0.0;  ///< r_max - r_min about the nominal centre (report FIGS. 49-51)
   double max_radius_deviation_m = 0.0;  ///< max |r - nominal radius| about the nominal centre
-  double lsq_center_x_m = 0.0;      ///< least-squares circle centre (geometric fit)
+  double lsq_center_x_m = 0.0;          ///< least-squares circle centre (geometric fit)
   double lsq_center_y_m = 0.0;
   double lsq_radius_m = 0.0;
   /// ISO 230-4 circular deviation G: radial width of the band between the two circles about

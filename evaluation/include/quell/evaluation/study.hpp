@@ -30,14 +30,14 @@ enum class ShaperTarget {
 
 struct StudyCase {
   StudyShape shape = StudyShape::kCircle;
-  double size_m = 1.0;              ///< circle radius or square side, m
-  double departure_angle_rad = 0.0; ///< initial direction relative to the low-mode (x) axis
+  double size_m = 1.0;               ///< circle radius or square side, m
+  double departure_angle_rad = 0.0;  ///< initial direction relative to the low-mode (x) axis
   /// Low-mode vibration periods per traversal of the shape (FIG. 47: a 10 s circle at 1 Hz is
   /// 10 cycles/circle); sets the constant speed = length * f1 / cycles.
   double cycles_per_shape = 10.0;
-  double f1_hz = 1.0;               ///< low mode (x axis), Hz
-  double ratio = 1.0;               ///< r = f2 / f1 (y axis mode)
-  double zeta = 0.05;               ///< damping of both modes
+  double f1_hz = 1.0;  ///< low mode (x axis), Hz
+  double ratio = 1.0;  ///< r = f2 / f1 (y axis mode)
+  double zeta = 0.05;  ///< damping of both modes
   dynamics::ModeForm form = dynamics::ModeForm::kSpringDamper;
   /// Timing: empty = the report's constant speed (velocity steps at start and end);
   /// otherwise profiled moves between corners under these limits (speed from cycles ignored).
@@ -58,10 +58,10 @@ struct StudyResult {
   StudyCase study;
   geometry::Path desired;
   std::vector<shaping::ImpulseSequence> shapers;  ///< per axis, as applied (after alignment)
-  std::string shaper_method;                       ///< "none", "closed-form" or "solver"
+  std::string shaper_method;                      ///< "none", "closed-form" or "solver"
   Trajectory unshaped_command;
-  Trajectory command;   ///< shaped (equals unshaped_command when unshaped)
-  Trajectory response;  ///< simulated stage position
+  Trajectory command;        ///< shaped (equals unshaped_command when unshaped)
+  Trajectory response;       ///< simulated stage position
   double traversal_s = 0.0;  ///< time of the unshaped traversal
   double rest_s = 0.0;       ///< when the (shaped) command comes to rest
   /// Scored over the whole record (start at rest on the path to the end of settling); the

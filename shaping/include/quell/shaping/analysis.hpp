@@ -37,8 +37,7 @@ struct SensitivityPoint {
 /// Residual vibration at `count` evenly spaced frequencies from f_lo_hz to f_hi_hz
 /// (inclusive), damping held at zeta (report: "Sensitivity to Errors in Natural Frequency").
 std::vector<SensitivityPoint> sensitivity_curve(const ImpulseSequence& seq, double zeta,
-                                                double f_lo_hz, double f_hi_hz,
-                                                std::size_t count);
+                                                double f_lo_hz, double f_hi_hz, std::size_t count);
 
 /// Band of frequencies with residual <= level around the modelling frequency.
 struct InsensitivityBand {

@@ -17,10 +17,18 @@ namespace quell::shaping {
 /// Exact for any damping: amplitudes C(n+1, k) K^k / (1 + K)^(n+1), times k T_d / 2,
 /// with K = exp(-zeta pi / sqrt(1 - zeta^2)) (the ZV shaper convolved with itself n times).
 ImpulseSequence zv_derivative(double frequency_hz, double zeta, int derivatives);
-inline ImpulseSequence zv(double f, double zeta) { return zv_derivative(f, zeta, 0); }
-inline ImpulseSequence zvd(double f, double zeta) { return zv_derivative(f, zeta, 1); }
-inline ImpulseSequence zvdd(double f, double zeta) { return zv_derivative(f, zeta, 2); }
-inline ImpulseSequence zvddd(double f, double zeta) { return zv_derivative(f, zeta, 3); }
+inline ImpulseSequence zv(double f, double zeta) {
+  return zv_derivative(f, zeta, 0);
+}
+inline ImpulseSequence zvd(double f, double zeta) {
+  return zv_derivative(f, zeta, 1);
+}
+inline ImpulseSequence zvdd(double f, double zeta) {
+  return zv_derivative(f, zeta, 2);
+}
+inline ImpulseSequence zvddd(double f, double zeta) {
+  return zv_derivative(f, zeta, 3);
+}
 
 /// MZV: three impulses 3/8 of a damped period apart (vectors at 0, 135, 270 degrees),
 /// zero vibration at the mode; shorter than ZVD (0.75 T_d), more robust than ZV.
@@ -53,7 +61,7 @@ ImpulseSequence ei_multi_hump_undamped(double frequency_hz, double vtol, int hum
 /// modelling frequency, nearest first (those above are 2 - r by symmetry), from the Chebyshev
 /// polynomial's roots and extrema; the modelling frequency itself is not listed.
 struct HumpFeatures {
-  std::vector<double> lower;      ///< ratios below 1, nearest first
+  std::vector<double> lower;        ///< ratios below 1, nearest first
   std::vector<bool> lower_is_zero;  ///< whether each is a zero (else a hump)
 };
 HumpFeatures ei_multi_hump_features(double vtol, int humps);

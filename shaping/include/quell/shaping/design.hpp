@@ -12,10 +12,18 @@
 namespace quell::shaping {
 
 enum class Family {
-  kZv, kZvd, kZvdd, kZvddd, kMzv,  // positive, closed form
-  kEi, kEi2, kEi3,                 // extra-insensitive (kEi with spec.humps = Q for any Q)
-  kNegZv, kNegZvd, kNegEi,         // negative, peak partial sum spec.peak
-  kUmZv,                           // unity magnitude [1, -1, 1]
+  kZv,
+  kZvd,
+  kZvdd,
+  kZvddd,
+  kMzv,  // positive, closed form
+  kEi,
+  kEi2,
+  kEi3,  // extra-insensitive (kEi with spec.humps = Q for any Q)
+  kNegZv,
+  kNegZvd,
+  kNegEi,  // negative, peak partial sum spec.peak
+  kUmZv,   // unity magnitude [1, -1, 1]
 };
 
 /// Lower-case name as used by the CLI ("zv", ..., "ei3", "negzv", "negzvd", "negei", "umzv").
@@ -55,16 +63,16 @@ struct ShaperSpec {
 
 /// One constraint the shaper promises, re-evaluated on the returned sequence.
 struct ConstraintCheck {
-  std::string name;      ///< e.g. "residual at 1 (ratio)", "unity gain", "partial sums <= P"
-  double value = 0.0;    ///< what the sequence gives
-  double target = 0.0;   ///< what the constraint asks
-  double residual = 0.0; ///< |value - target| for equalities, max(0, value - target) for limits
+  std::string name;       ///< e.g. "residual at 1 (ratio)", "unity gain", "partial sums <= P"
+  double value = 0.0;     ///< what the sequence gives
+  double target = 0.0;    ///< what the constraint asks
+  double residual = 0.0;  ///< |value - target| for equalities, max(0, value - target) for limits
 };
 
 struct Shaper {
   Family family = Family::kZv;
-  ShaperSpec spec;            ///< spec.mode is the first (modelling) mode
-  std::vector<Mode> modes;    ///< every mode the shaper was designed for
+  ShaperSpec spec;          ///< spec.mode is the first (modelling) mode
+  std::vector<Mode> modes;  ///< every mode the shaper was designed for
   ImpulseSequence sequence;
   Method method = Method::kClosedForm;
   std::vector<ConstraintCheck> checks;

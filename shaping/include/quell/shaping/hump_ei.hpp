@@ -25,8 +25,8 @@ namespace quell::shaping {
 
 struct HumpEiSolution {
   ImpulseSequence sequence;
-  std::vector<double> zero_ratios;  ///< frequencies (/ modelling frequency) of the zeros
-  std::vector<double> hump_ratios;  ///< frequencies (/ modelling frequency) of the humps
+  std::vector<double> zero_ratios;    ///< frequencies (/ modelling frequency) of the zeros
+  std::vector<double> hump_ratios;    ///< frequencies (/ modelling frequency) of the humps
   double max_constraint_error = 0.0;  ///< largest residual of any constraint at the solution
   int newton_iterations = 0;          ///< summed over the continuation steps
 };

@@ -12,7 +12,8 @@ struct LowPass {
   int taps = 13;
   double sample_rate_hz = 100.0;
   ImpulseSequence filter;  ///< taps at k / sample_rate_hz, unity DC gain
-  double delay_s = 0.0;    ///< group delay (taps - 1) / (2 sample_rate_hz): what it adds to the shaper
+  double delay_s =
+      0.0;  ///< group delay (taps - 1) / (2 sample_rate_hz): what it adds to the shaper
 };
 
 /// Linear-phase least-squares design (the standard "firls" method: squared pass-band error

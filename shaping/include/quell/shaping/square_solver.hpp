@@ -54,7 +54,7 @@ struct SquareProblem {
 
 /// A point of the unknown space in physical units.
 struct SquareState {
-  std::vector<Impulse> impulses;   ///< time_s and amplitude, t_1 = 0
+  std::vector<Impulse> impulses;    ///< time_s and amplitude, t_1 = 0
   std::vector<double> zero_ratios;  ///< free zero frequencies / modelling frequency
   std::vector<double> hump_ratios;  ///< free hump frequencies / modelling frequency
 };
