@@ -20,3 +20,11 @@ add_subdirectory(evaluation)
 add_subdirectory(io)
 add_subdirectory(smoke)
 add_subdirectory(cli)
+
+# The house style is applied, not just committed: every tracked C++ file must be formatted.
+find_program(QUELL_CLANG_FORMAT clang-format)
+find_program(QUELL_GIT git)
+if(QUELL_CLANG_FORMAT AND QUELL_GIT AND EXISTS ${PROJECT_SOURCE_DIR}/.git)
+  add_test(NAME format_check COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/format.sh --check)
+  set_tests_properties(format_check PROPERTIES LABELS style)
+endif()
