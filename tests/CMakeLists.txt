@@ -9,6 +9,12 @@ function(quell_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endfunction()
 
+# Header-only helpers shared by the tests (quell_test/*.hpp). The geometry headers need
+# quell::geometry, which every test that includes them already links.
+add_library(quell_test_support INTERFACE)
+target_include_directories(quell_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support/include)
+target_link_libraries(quell_test_support INTERFACE GTest::gtest)
+
 # One folder per module; each folder owns its CMakeLists.txt.
 add_subdirectory(core)
 add_subdirectory(geometry)

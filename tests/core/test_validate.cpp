@@ -6,17 +6,11 @@
 #include <gtest/gtest.h>
 
 #include "quell/core/validate.hpp"
+#include "quell_test/message.hpp"
 
 namespace {
 
-std::string message_of(void (*f)()) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "<no exception>";
-}
+using quell_test::message_of;
 
 TEST(Validate, PositiveNamesFunctionParameterValueUnitAndRule) {
   auto msg =

@@ -11,26 +11,21 @@
 #include <string>
 #include <vector>
 
-#include "../geometry/test_util.hpp"
 #include "quell/core/units.hpp"
 #include "quell/evaluation/contour.hpp"
+#include "quell_test/geometry.hpp"
+#include "quell_test/message.hpp"
+#include "quell_test/seeded.hpp"
 
 namespace quell::evaluation {
 namespace {
 
 using geometry::Point;
+using quell_test::uniform;
+using quell_test::unit;
 
 constexpr std::uint32_t kSeed = 20240921;
 constexpr int kCases = 20;
-
-double uniform(std::mt19937& rng, double lo, double hi) {
-  return std::uniform_real_distribution<double>(lo, hi)(rng);
-}
-
-std::string trace(const char* what, int c) {
-  return std::string(what) + " seed=" + std::to_string(kSeed + static_cast<std::uint32_t>(c)) +
-         " case=" + std::to_string(c);
-}
 
 Trajectory from_points(const std::vector<Point>& pts, double t0 = 0.0, double dt = 0.01) {
   Trajectory tr{t0, dt, {std::vector<double>(pts.size()), std::vector<double>(pts.size())}};
@@ -39,10 +34,6 @@ Trajectory from_points(const std::vector<Point>& pts, double t0 = 0.0, double dt
     tr.axes[1][k] = pts[k].y();
   }
   return tr;
-}
-
-Point unit(double a) {
-  return Point(std::cos(a), std::sin(a));
 }
 
 // An ellipse with semi-axes a (along angle psi) and b about `centre`, n points at parameter
@@ -84,7 +75,7 @@ TEST(CircleMetrics, OffCentreCircleHasEnvelope2eButNoCircularDeviation) {
   // centre run from R - e to R + e (envelope 2e, max deviation e); about the least-squares
   // centre, which is the true centre, every distance is R (G = 0).
   for (int c = 0; c < kCases; ++c) {
-    SCOPED_TRACE(trace("OffCentre", c));
+    SCOPED_TRACE(quell_test::trace("OffCentre", kSeed, c));
     std::mt19937 rng(kSeed + static_cast<std::uint32_t>(c));
     const Point nominal(uniform(rng, -1, 1), uniform(rng, -1, 1));
     const double r = uniform(rng, 0.2, 2.0);
@@ -112,7 +103,7 @@ TEST(CircleMetrics, OffCentreCircleWithSeededNoise) {
   // radius' is sigma / sqrt N = 0.02 eta, so 0.1 eta is 5 sigma.
   constexpr double eta = 1e-4;
   for (int c = 0; c < kCases; ++c) {
-    SCOPED_TRACE(trace("OffCentreNoise", c));
+    SCOPED_TRACE(quell_test::trace("OffCentreNoise", kSeed, c));
     std::mt19937 rng(kSeed + 100 + static_cast<std::uint32_t>(c));
     const Point nominal(uniform(rng, -1, 1), uniform(rng, -1, 1));
     const double r = uniform(rng, 0.5, 2.0);
@@ -136,7 +127,7 @@ TEST(CircleMetrics, EllipseCircularDeviationIsAMinusB) {
   // points are sampled. With the centre fixed, the geometric fit's radius is the mean
   // distance, which differs from the algebraic (Kasa) fit's sqrt(mean distance^2).
   for (int c = 0; c < kCases; ++c) {
-    SCOPED_TRACE(trace("Ellipse", c));
+    SCOPED_TRACE(quell_test::trace("Ellipse", kSeed, c));
     std::mt19937 rng(kSeed + 200 + static_cast<std::uint32_t>(c));
     const Point centre(uniform(rng, -1, 1), uniform(rng, -1, 1));
     const double b = uniform(rng, 0.3, 2.0);
@@ -166,7 +157,7 @@ TEST(CircleMetrics, EllipseCircularDeviationIsAMinusB) {
 TEST(CircleMetrics, EllipseWithSeededNoise) {
   constexpr double eta = 1e-4;
   for (int c = 0; c < kCases; ++c) {
-    SCOPED_TRACE(trace("EllipseNoise", c));
+    SCOPED_TRACE(quell_test::trace("EllipseNoise", kSeed, c));
     std::mt19937 rng(kSeed + 300 + static_cast<std::uint32_t>(c));
     const Point centre(uniform(rng, -1, 1), uniform(rng, -1, 1));
     const double b = uniform(rng, 0.5, 2.0);

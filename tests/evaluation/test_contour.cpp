@@ -11,29 +11,22 @@
 #include <string>
 #include <vector>
 
-#include "../geometry/test_util.hpp"
 #include "quell/core/units.hpp"
 #include "quell/evaluation/contour.hpp"
 #include "quell/geometry/shapes.hpp"
 #include "quell/planner/timing.hpp"
+#include "quell_test/message.hpp"
+#include "quell_test/seeded.hpp"
 
 namespace quell::evaluation {
 namespace {
 
 using geometry::Path;
 using geometry::Point;
+using quell_test::uniform;
 
 constexpr std::uint32_t kSeed = 20240920;
 constexpr int kCases = 30;
-
-double uniform(std::mt19937& rng, double lo, double hi) {
-  return std::uniform_real_distribution<double>(lo, hi)(rng);
-}
-
-std::string trace(const char* what, int c) {
-  return std::string(what) + " seed=" + std::to_string(kSeed + static_cast<std::uint32_t>(c)) +
-         " case=" + std::to_string(c);
-}
 
 Trajectory sampled(const Path& path, double speed, double rate, double hold) {
   planner::TimingOptions o;
@@ -78,7 +71,7 @@ TEST(ContourErrors, ResponseOnThePathButLaggingHasNoContourError) {
 
 TEST(ContourErrors, ConcentricCircleHasConstantErrorD) {
   for (int c = 0; c < kCases; ++c) {
-    SCOPED_TRACE(trace("Concentric", c));
+    SCOPED_TRACE(quell_test::trace("Concentric", kSeed, c));
     std::mt19937 rng(kSeed + static_cast<std::uint32_t>(c));
     const double r = uniform(rng, 0.1, 2.0);
     const double d = uniform(rng, 1e-4, 0.5) * r * (c % 2 == 0 ? 1.0 : -1.0);  // outside / inside

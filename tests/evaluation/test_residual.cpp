@@ -7,13 +7,13 @@
 #include <string>
 #include <vector>
 
-#include "../geometry/test_util.hpp"
 #include "quell/core/units.hpp"
 #include "quell/dynamics/simulate.hpp"
 #include "quell/evaluation/contour.hpp"
 #include "quell/shaping/analysis.hpp"
 #include "quell/shaping/apply.hpp"
 #include "quell/shaping/design.hpp"
+#include "quell_test/message.hpp"
 
 namespace quell::evaluation {
 namespace {

@@ -24,13 +24,14 @@
 #include <utility>
 #include <vector>
 
-#include "../geometry/test_util.hpp"
 #include "quell/core/units.hpp"
 #include "quell/core/validate.hpp"
 #include "quell/dynamics/simulate.hpp"
 #include "quell/evaluation/study.hpp"
 #include "quell/profiles/profile.hpp"
 #include "quell/shaping/analysis.hpp"
+#include "quell_test/geometry.hpp"
+#include "quell_test/message.hpp"
 
 namespace quell::evaluation {
 namespace {
@@ -120,8 +121,8 @@ TEST(Study, UnshapedResultIsConsistent) {
   }
   EXPECT_NEAR(r.desired.length_m(), kTwoPi, 1e-12);
   // A unit circle about the origin leaving its start in the departure direction.
-  EXPECT_TRUE(geometry::test::near(r.desired.tangent_at(0.0),
-                                   geometry::Point(std::cos(0.4), std::sin(0.4)), 1e-12));
+  EXPECT_TRUE(quell_test::near(r.desired.tangent_at(0.0),
+                               geometry::Point(std::cos(0.4), std::sin(0.4)), 1e-12));
   EXPECT_NEAR(r.desired.start().norm(), 1.0, 1e-12);
   // speed = length f1 / cycles, so the traversal lasts cycles / f1 = 10 s.
   EXPECT_NEAR(r.traversal_s, 10.0, 1e-12);

@@ -9,12 +9,13 @@
 
 #include "quell/core/units.hpp"
 #include "quell/geometry/path.hpp"
-#include "test_util.hpp"
+#include "quell_test/geometry.hpp"
+#include "quell_test/message.hpp"
 
 namespace quell::geometry {
 namespace {
 
-using test::near;
+using quell_test::near;
 
 constexpr double kTol = 1e-12;
 

@@ -13,40 +13,23 @@
 
 #include "quell/core/units.hpp"
 #include "quell/geometry/path.hpp"
-#include "test_util.hpp"
+#include "quell_test/geometry.hpp"
+#include "quell_test/random_path.hpp"
+#include "quell_test/seeded.hpp"
 
 namespace quell::geometry {
 namespace {
 
-using test::near;
+using quell_test::near;
+using quell_test::uniform;
+using quell_test::unit;
 
 constexpr std::uint32_t kSeed = 20240611;
 constexpr int kCases = 40;
 
-double uniform(std::mt19937& rng, double lo, double hi) {
-  return std::uniform_real_distribution<double>(lo, hi)(rng);
-}
-
-Point unit(double angle) {
-  return Point(std::cos(angle), std::sin(angle));
-}
-
 // 1..6 segments: lines of length 0.05..1 m in any direction, arcs of radius 0.05..1 m around a
 // centre in any direction with any sweep 0.01 <= |sweep| <= 2 pi. May self-intersect.
-Path random_path(std::mt19937& rng) {
-  PathBuilder b(Point(uniform(rng, -1, 1), uniform(rng, -1, 1)));
-  const int n = std::uniform_int_distribution<int>(1, 6)(rng);
-  for (int k = 0; k < n; ++k) {
-    const double len = uniform(rng, 0.05, 1.0);
-    if (uniform(rng, 0, 1) < 0.5) {
-      b.line_to(b.current() + len * unit(uniform(rng, -kPi, kPi)));
-    } else {
-      const double sweep = uniform(rng, 0.01, kTwoPi) * (uniform(rng, 0, 1) < 0.5 ? -1 : 1);
-      b.arc(b.current() + len * unit(uniform(rng, -kPi, kPi)), sweep);
-    }
-  }
-  return b.build();
-}
+constexpr quell_test::RandomPathOptions kPaths{.max_segments = 6, .min_sweep_rad = 0.01};
 
 // A simple (non-self-intersecting) path: the heading stays within +-70 degrees of +x, so x
 // grows strictly with s. Joints are tangent or kinked at random; arcs turn either way.
@@ -73,17 +56,12 @@ Path random_x_monotone_path(std::mt19937& rng) {
   return b.build();
 }
 
-std::string trace(const char* what, int c) {
-  return std::string(what) + " seed=" + std::to_string(kSeed + static_cast<std::uint32_t>(c)) +
-         " case=" + std::to_string(c);
-}
-
 TEST(PathProperties, ClosestMatchesDenseBruteForceAndNeverExceedsIt) {
   constexpr int kSamples = 20000;
   for (int c = 0; c < kCases; ++c) {
-    SCOPED_TRACE(trace("random_path", c));
+    SCOPED_TRACE(quell_test::trace("random_path", kSeed, c));
     std::mt19937 rng(kSeed + static_cast<std::uint32_t>(c));
-    const Path path = random_path(rng);
+    const Path path = quell_test::random_path(rng, kPaths);
     // Samples spread over the segments in proportion to length, each segment's two ends
     // included: a nearest point at a corner is then sampled exactly (a uniform grid in s
     // would miss it by up to h/2, a first-order error).
@@ -120,7 +98,7 @@ TEST(PathProperties, ClosestMatchesDenseBruteForceAndNeverExceedsIt) {
 
 TEST(PathProperties, ClosestOfAPointOnThePathRecoversItsArcLength) {
   for (int c = 0; c < kCases; ++c) {
-    SCOPED_TRACE(trace("random_x_monotone_path", c));
+    SCOPED_TRACE(quell_test::trace("random_x_monotone_path", kSeed, c));
     std::mt19937 rng(kSeed + static_cast<std::uint32_t>(c));
     const Path path = random_x_monotone_path(rng);
     for (int q = 0; q < 50; ++q) {
@@ -133,9 +111,9 @@ TEST(PathProperties, ClosestOfAPointOnThePathRecoversItsArcLength) {
   }
   // On self-intersecting paths the s may be another pass through the same point.
   for (int c = 0; c < kCases; ++c) {
-    SCOPED_TRACE(trace("random_path", c));
+    SCOPED_TRACE(quell_test::trace("random_path", kSeed, c));
     std::mt19937 rng(kSeed + static_cast<std::uint32_t>(c));
-    const Path path = random_path(rng);
+    const Path path = quell_test::random_path(rng, kPaths);
     for (int q = 0; q < 50; ++q) {
       const Point p = path.point_at(uniform(rng, 0, path.length_m()));
       const PathProjection proj = path.closest(p);
@@ -148,9 +126,9 @@ TEST(PathProperties, ClosestOfAPointOnThePathRecoversItsArcLength) {
 TEST(PathProperties, TangentAndCurvatureAreNumericalDerivatives) {
   constexpr double kH = 1e-5;  // central-difference step, m
   for (int c = 0; c < kCases; ++c) {
-    SCOPED_TRACE(trace("random_path", c));
+    SCOPED_TRACE(quell_test::trace("random_path", kSeed, c));
     std::mt19937 rng(kSeed + static_cast<std::uint32_t>(c));
-    const Path path = random_path(rng);
+    const Path path = quell_test::random_path(rng, kPaths);
     for (int q = 0; q < 50; ++q) {
       // A point at least 2 kH inside one segment, so both stencil points share it.
       const std::size_t i =
@@ -172,9 +150,9 @@ TEST(PathProperties, TangentAndCurvatureAreNumericalDerivatives) {
 
 TEST(PathProperties, SegmentsJoinAndBoundingBoxIsTight) {
   for (int c = 0; c < kCases; ++c) {
-    SCOPED_TRACE(trace("random_path", c));
+    SCOPED_TRACE(quell_test::trace("random_path", kSeed, c));
     std::mt19937 rng(kSeed + static_cast<std::uint32_t>(c));
-    const Path path = random_path(rng);
+    const Path path = quell_test::random_path(rng, kPaths);
     const auto& segs = path.segments();
     double sum = 0.0;
     for (std::size_t i = 0; i < segs.size(); ++i) {

@@ -10,12 +10,13 @@
 
 #include "quell/core/units.hpp"
 #include "quell/geometry/shapes.hpp"
-#include "test_util.hpp"
+#include "quell_test/geometry.hpp"
+#include "quell_test/message.hpp"
 
 namespace quell::geometry {
 namespace {
 
-using test::near;
+using quell_test::near;
 
 constexpr double kTol = 1e-12;
 const double kC30 = std::sqrt(3.0) / 2;  // cos 30 degrees

@@ -9,16 +9,12 @@
 #include <vector>
 
 #include "quell/io/csv.hpp"
+#include "quell_test/message.hpp"
 
 namespace {
 
 std::string invalid_message(const auto& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "<no invalid_argument>";
+  return quell_test::message_of(f, "<no invalid_argument>");
 }
 
 TEST(FormatCsv, GoldenSmallTable) {

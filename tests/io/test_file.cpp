@@ -7,6 +7,7 @@
 #include <string>
 
 #include "quell/io/file.hpp"
+#include "quell_test/message.hpp"
 
 namespace fs = std::filesystem;
 
@@ -46,12 +47,7 @@ std::size_t entries_in(const fs::path& dir) {
 }
 
 std::string runtime_message(const auto& f) {
-  try {
-    f();
-  } catch (const std::runtime_error& e) {
-    return e.what();
-  }
-  return "<no runtime_error>";
+  return quell_test::message_of<std::runtime_error>(f, "<no runtime_error>");
 }
 
 TEST(WriteFileAtomic, CreatesAndReplacesContentLeavingNoTemporaryFiles) {

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "quell/io/svg_plot.hpp"
+#include "quell_test/message.hpp"
 
 namespace {
 
@@ -262,12 +263,7 @@ void expect_nice_ticks_covering(const std::vector<double>& ticks, double lo, dou
 }
 
 std::string invalid_message(const std::vector<Series>& series, const PlotOptions& o) {
-  try {
-    render_svg_plot(series, o);
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "<no invalid_argument>";
+  return quell_test::message_of([&] { render_svg_plot(series, o); }, "<no invalid_argument>");
 }
 
 Series line(std::string label, std::vector<double> x, std::vector<double> y) {

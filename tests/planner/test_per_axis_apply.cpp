@@ -9,29 +9,22 @@
 #include <string>
 #include <vector>
 
-#include "../geometry/test_util.hpp"
 #include "quell/core/units.hpp"
 #include "quell/geometry/shapes.hpp"
 #include "quell/planner/timing.hpp"
 #include "quell/shaping/apply.hpp"
 #include "quell/shaping/closed_form.hpp"
+#include "quell_test/message.hpp"
+#include "quell_test/seeded.hpp"
 
 namespace quell::shaping {
 namespace {
 
 using geometry::Point;
+using quell_test::uniform;
 
 constexpr std::uint32_t kSeed = 20240919;
 constexpr int kCases = 40;
-
-double uniform(std::mt19937& rng, double lo, double hi) {
-  return std::uniform_real_distribution<double>(lo, hi)(rng);
-}
-
-std::string trace(const char* what, int c) {
-  return std::string(what) + " seed=" + std::to_string(kSeed + static_cast<std::uint32_t>(c)) +
-         " case=" + std::to_string(c);
-}
 
 // 1..5 impulses, times in [0, 2] s, amplitudes in [0.05, 1] except the third, negative and at
 // most 0.02 in size: the gain stays >= 0.05 + 0.05 - 0.02 > 0.
@@ -54,7 +47,7 @@ TEST(Align, ZvdCentroidGolden) {
 
 TEST(Align, CentroidAlignmentEqualisesCentroidsByShiftingOnly) {
   for (int c = 0; c < kCases; ++c) {
-    SCOPED_TRACE(trace("Align", c));
+    SCOPED_TRACE(quell_test::trace("Align", kSeed, c));
     std::mt19937 rng(kSeed + static_cast<std::uint32_t>(c));
     const int axes = std::uniform_int_distribution<int>(1, 4)(rng);
     std::vector<ImpulseSequence> in;
@@ -112,7 +105,7 @@ TEST(Align, TargetIsTheLargestCentroidEvenWhenItIsNegative) {
 
 TEST(ApplyPerAxis, MatchesSingleAxisApplyOfTheAlignedSequencesAndEndsAtTheFinalValues) {
   for (int c = 0; c < kCases; ++c) {
-    SCOPED_TRACE(trace("ApplyPerAxis", c));
+    SCOPED_TRACE(quell_test::trace("ApplyPerAxis", kSeed, c));
     std::mt19937 rng(kSeed + 500 + static_cast<std::uint32_t>(c));
     const std::size_t axes = std::uniform_int_distribution<std::size_t>(1, 3)(rng);
     const double dt = uniform(rng, 1e-3, 2e-2);

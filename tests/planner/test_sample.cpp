@@ -9,10 +9,13 @@
 #include <random>
 #include <string>
 
-#include "../geometry/test_util.hpp"
 #include "quell/core/units.hpp"
 #include "quell/geometry/shapes.hpp"
 #include "quell/planner/timing.hpp"
+#include "quell_test/geometry.hpp"
+#include "quell_test/message.hpp"
+#include "quell_test/random_path.hpp"
+#include "quell_test/seeded.hpp"
 
 namespace quell::planner {
 namespace {
@@ -20,40 +23,16 @@ namespace {
 using geometry::Path;
 using geometry::PathBuilder;
 using geometry::Point;
-using geometry::test::near;
 using profiles::Limits;
 using profiles::ProfileKind;
+using quell_test::near;
+using quell_test::uniform;
 
 constexpr std::uint32_t kSeed = 20240918;
 constexpr int kCases = 40;
 
-double uniform(std::mt19937& rng, double lo, double hi) {
-  return std::uniform_real_distribution<double>(lo, hi)(rng);
-}
-
-Point unit(double angle) {
-  return Point(std::cos(angle), std::sin(angle));
-}
-
-Path random_path(std::mt19937& rng) {
-  PathBuilder b(Point(uniform(rng, -1, 1), uniform(rng, -1, 1)));
-  const int n = std::uniform_int_distribution<int>(1, 5)(rng);
-  for (int k = 0; k < n; ++k) {
-    const double len = uniform(rng, 0.05, 1.0);
-    if (uniform(rng, 0, 1) < 0.5) {
-      b.line_to(b.current() + len * unit(uniform(rng, -kPi, kPi)));
-    } else {
-      const double sweep = uniform(rng, 0.05, kTwoPi) * (uniform(rng, 0, 1) < 0.5 ? -1 : 1);
-      b.arc(b.current() + len * unit(uniform(rng, -kPi, kPi)), sweep);
-    }
-  }
-  return b.build();
-}
-
-std::string trace(const char* what, int c) {
-  return std::string(what) + " seed=" + std::to_string(kSeed + static_cast<std::uint32_t>(c)) +
-         " case=" + std::to_string(c);
-}
+// 1..5 segments: lines of length 0.05..1 m, arcs of radius 0.05..1 m with 0.05 <= |sweep| <= 2 pi.
+constexpr quell_test::RandomPathOptions kPaths{.max_segments = 5, .min_sweep_rad = 0.05};
 
 Point sample_point(const Trajectory& tr, std::size_t k) {
   return {tr.axes[0][k], tr.axes[1][k]};
@@ -78,9 +57,9 @@ TEST(Sample, GoldenLine) {
 
 TEST(Sample, CountEndsAndSamplesOnThePathForRandomCases) {
   for (int c = 0; c < kCases; ++c) {
-    SCOPED_TRACE(trace("Sample", c));
+    SCOPED_TRACE(quell_test::trace("Sample", kSeed, c));
     std::mt19937 rng(kSeed + static_cast<std::uint32_t>(c));
-    const Path path = random_path(rng);
+    const Path path = quell_test::random_path(rng, kPaths);
     TimingOptions o;
     double v_max = 0.0;
     if (c % 2 == 0) {

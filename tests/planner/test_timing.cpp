@@ -12,11 +12,14 @@
 #include <string>
 #include <vector>
 
-#include "../geometry/test_util.hpp"
 #include "quell/core/units.hpp"
 #include "quell/geometry/shapes.hpp"
 #include "quell/planner/timing.hpp"
 #include "quell/profiles/profile.hpp"
+#include "quell_test/geometry.hpp"
+#include "quell_test/message.hpp"
+#include "quell_test/random_path.hpp"
+#include "quell_test/seeded.hpp"
 
 namespace quell::planner {
 namespace {
@@ -24,37 +27,18 @@ namespace {
 using geometry::Path;
 using geometry::PathBuilder;
 using geometry::Point;
-using geometry::test::near;
 using profiles::Limits;
 using profiles::MoveProfile;
 using profiles::ProfileKind;
+using quell_test::near;
+using quell_test::uniform;
 
 constexpr std::uint32_t kSeed = 20240917;
 constexpr int kCases = 40;
 
-double uniform(std::mt19937& rng, double lo, double hi) {
-  return std::uniform_real_distribution<double>(lo, hi)(rng);
-}
-
-Point unit(double angle) {
-  return Point(std::cos(angle), std::sin(angle));
-}
-
-// 1..6 segments: lines of length 0.05..1 m, arcs of radius 0.05..1 m with any sweep.
-Path random_path(std::mt19937& rng) {
-  PathBuilder b(Point(uniform(rng, -1, 1), uniform(rng, -1, 1)));
-  const int n = std::uniform_int_distribution<int>(1, 6)(rng);
-  for (int k = 0; k < n; ++k) {
-    const double len = uniform(rng, 0.05, 1.0);
-    if (uniform(rng, 0, 1) < 0.5) {
-      b.line_to(b.current() + len * unit(uniform(rng, -kPi, kPi)));
-    } else {
-      const double sweep = uniform(rng, 0.05, kTwoPi) * (uniform(rng, 0, 1) < 0.5 ? -1 : 1);
-      b.arc(b.current() + len * unit(uniform(rng, -kPi, kPi)), sweep);
-    }
-  }
-  return b.build();
-}
+// 1..6 segments: lines of length 0.05..1 m, arcs of radius 0.05..1 m with any sweep
+// 0.05 <= |sweep| <= 2 pi.
+constexpr quell_test::RandomPathOptions kPaths{.max_segments = 6, .min_sweep_rad = 0.05};
 
 ProfileKind random_kind(std::mt19937& rng) {
   const int k = std::uniform_int_distribution<int>(0, 2)(rng);
@@ -64,11 +48,6 @@ ProfileKind random_kind(std::mt19937& rng) {
 
 Limits random_limits(std::mt19937& rng) {
   return Limits{uniform(rng, 0.05, 2.0), uniform(rng, 0.2, 10.0), uniform(rng, 2.0, 200.0)};
-}
-
-std::string trace(const char* what, int c) {
-  return std::string(what) + " seed=" + std::to_string(kSeed + static_cast<std::uint32_t>(c)) +
-         " case=" + std::to_string(c);
 }
 
 TimingOptions constant(double speed) {
@@ -101,9 +80,9 @@ TEST(ConstantSpeed, GoldenLine) {
 
 TEST(ConstantSpeed, DurationArcLengthAndEndsOnRandomPaths) {
   for (int c = 0; c < kCases; ++c) {
-    SCOPED_TRACE(trace("ConstantSpeed", c));
+    SCOPED_TRACE(quell_test::trace("ConstantSpeed", kSeed, c));
     std::mt19937 rng(kSeed + static_cast<std::uint32_t>(c));
-    const Path path = random_path(rng);
+    const Path path = quell_test::random_path(rng, kPaths);
     const double v = uniform(rng, 0.01, 3.0);
     const TimedPath tp = time_path(path, constant(v));
     const double len = path.length_m();
@@ -256,9 +235,9 @@ TEST(Profiled, TangentJointIsNotACornerButAKinkIs) {
 
 TEST(Profiled, RandomPathsMovesAreContiguousAndRespectTheLimits) {
   for (int c = 0; c < kCases; ++c) {
-    SCOPED_TRACE(trace("Profiled", c));
+    SCOPED_TRACE(quell_test::trace("Profiled", kSeed, c));
     std::mt19937 rng(kSeed + 1000 + static_cast<std::uint32_t>(c));
-    const Path path = random_path(rng);
+    const Path path = quell_test::random_path(rng, kPaths);
     const ProfileKind kind = random_kind(rng);
     const Limits lim = random_limits(rng);
     TimingOptions o = profiled(kind, lim);

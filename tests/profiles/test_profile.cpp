@@ -9,6 +9,7 @@
 #include <string>
 
 #include "quell/profiles/profile.hpp"
+#include "quell_test/message.hpp"
 
 namespace {
 
@@ -16,6 +17,7 @@ using quell::profiles::Limits;
 using quell::profiles::MoveCase;
 using quell::profiles::MoveProfile;
 using quell::profiles::ProfileKind;
+using quell_test::message_of;
 
 constexpr double kTol = 1e-12;  // golden values below are exact up to rounding
 
@@ -25,16 +27,6 @@ void expect_state(const MoveProfile& p, double t, double pos, double vel, double
   EXPECT_NEAR(s.position_m, pos, kTol);
   EXPECT_NEAR(s.velocity_m_s, vel, kTol);
   EXPECT_NEAR(s.acceleration_m_s2, acc, kTol);
-}
-
-template <class F>
-std::string message_of(F&& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "<no exception>";
 }
 
 // Source: report Eqs. 1-3 and 7-8 with v_max = 2, a_max = 2, x_f = 3, f = 1 (the FIG. 70

@@ -141,20 +141,30 @@ f 3 4 5
 f 4 1 5
 )";
 
-TEST(SmokeAssimp, ImportsAsciiStlTetrahedron) {
+// Writes `text` to `name` in a fresh TempDir, imports it with kImportFlags, expects a complete
+// scene of one mesh and hands that mesh to check(mesh); then expects the directory gone. A
+// fatal failure in check skips that last expectation, as it would inline in the test.
+template <class Check>
+void import_single_mesh(const char* name, const char* text, Check&& check) {
   fs::path dir_path;
   {
     TempDir dir;
     dir_path = dir.path();
-    const fs::path file = dir.path() / "tetrahedron.stl";
-    write_file(file, kTetrahedronStl);
+    const fs::path file = dir.path() / name;
+    write_file(file, text);
 
     Assimp::Importer importer;
     const aiScene* scene = importer.ReadFile(file.string(), kImportFlags);
     ASSERT_NE(scene, nullptr) << importer.GetErrorString();
     EXPECT_EQ(scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE, 0u);
     ASSERT_EQ(scene->mNumMeshes, 1u);
-    const aiMesh& mesh = *scene->mMeshes[0];
+    ASSERT_NO_FATAL_FAILURE(check(*scene->mMeshes[0]));
+  }
+  EXPECT_FALSE(fs::exists(dir_path)) << "temporary directory left behind";
+}
+
+TEST(SmokeAssimp, ImportsAsciiStlTetrahedron) {
+  import_single_mesh("tetrahedron.stl", kTetrahedronStl, [](const aiMesh& mesh) {
     EXPECT_EQ(mesh.mNumFaces, 4u);
     // STL stores three corners per facet (12 here); joining leaves the 4 distinct points.
     EXPECT_EQ(mesh.mNumVertices, 4u);
@@ -164,8 +174,7 @@ TEST(SmokeAssimp, ImportsAsciiStlTetrahedron) {
     expect_bounds(mesh, aiVector3D(0, 0, 0), aiVector3D(20, 30, 40));
     // 20 * 30 * 40 / 6 = 4000 mm^3; positive: the winding survived the import.
     EXPECT_NEAR(enclosed_volume(mesh), 4000.0, 1e-9);
-  }
-  EXPECT_FALSE(fs::exists(dir_path)) << "temporary directory left behind";
+  });
 }
 
 TEST(SmokeAssimp, StlCornersStaySeparateWhenNormalsAreKept) {
@@ -184,19 +193,7 @@ TEST(SmokeAssimp, StlCornersStaySeparateWhenNormalsAreKept) {
 }
 
 TEST(SmokeAssimp, ImportsObjPyramidAndTriangulatesItsQuad) {
-  fs::path dir_path;
-  {
-    TempDir dir;
-    dir_path = dir.path();
-    const fs::path file = dir.path() / "pyramid.obj";
-    write_file(file, kPyramidObj);
-
-    Assimp::Importer importer;
-    const aiScene* scene = importer.ReadFile(file.string(), kImportFlags);
-    ASSERT_NE(scene, nullptr) << importer.GetErrorString();
-    EXPECT_EQ(scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE, 0u);
-    ASSERT_EQ(scene->mNumMeshes, 1u);
-    const aiMesh& mesh = *scene->mMeshes[0];
+  import_single_mesh("pyramid.obj", kPyramidObj, [](const aiMesh& mesh) {
     // One quad split in two plus four triangles; five distinct points.
     EXPECT_EQ(mesh.mNumFaces, 6u);
     EXPECT_EQ(mesh.mNumVertices, 5u);
@@ -206,8 +203,7 @@ TEST(SmokeAssimp, ImportsObjPyramidAndTriangulatesItsQuad) {
     expect_bounds(mesh, aiVector3D(0, 0, 0), aiVector3D(10, 10, 8));
     // Base 100 mm^2 times height 8 mm over 3.
     EXPECT_NEAR(enclosed_volume(mesh), 800.0 / 3.0, 1e-9);
-  }
-  EXPECT_FALSE(fs::exists(dir_path)) << "temporary directory left behind";
+  });
 }
 
 TEST(SmokeAssimp, MissingFileIsReportedNotThrown) {
