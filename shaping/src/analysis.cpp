@@ -56,6 +56,26 @@ double residual_slope(const ImpulseSequence& seq, double frequency_hz, double ze
   return w * (c * dc + s * ds) / (mag * std::abs(seq.gain()));
 }
 
+double vibration_derivative(const ImpulseSequence& seq, double frequency_hz, double zeta,
+                            int order) {
+  validate_mode("shaping::vibration_derivative", frequency_hz, zeta);
+  if (order < 1 || order > 8)
+    fail_input("shaping::vibration_derivative",
+               "order = " + std::to_string(order) + " must be in [1, 8]");
+  const double w = rad_per_s(frequency_hz), q = std::sqrt(1.0 - zeta * zeta);
+  const double tn = seq.last_time_s();
+  if (tn == 0.0) return 0.0;
+  double c = 0, s = 0, norm = 0;
+  for (const Impulse& imp : seq.impulses()) {
+    const double x =
+        imp.amplitude * std::pow(imp.time_s / tn, order) * std::exp(-zeta * w * (tn - imp.time_s));
+    c += x * std::cos(w * q * imp.time_s);
+    s += x * std::sin(w * q * imp.time_s);
+    norm += std::abs(imp.amplitude);
+  }
+  return std::hypot(c, s) / norm;
+}
+
 void residual_vibration(const ImpulseSequence& seq, const double* frequency_hz, std::size_t count,
                         double zeta, double* residual_out) {
   require_damping("shaping::residual_vibration", "zeta", zeta);

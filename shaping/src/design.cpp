@@ -31,22 +31,6 @@ constexpr std::array<Named, 12> kNames{{{Family::kZv, "zv"},
                                         {Family::kNegEi, "negei"},
                                         {Family::kUmZv, "umzv"}}};
 
-// The magnitude of the k-th frequency derivative of the vibration vector, normalised by the
-// sequence's total absolute amplitude and length: zero for ZVD-type constraints.
-double vector_derivative(const ImpulseSequence& s, double f, double zeta, int k) {
-  const double w = 2 * 3.141592653589793 * f, q = std::sqrt(1 - zeta * zeta);
-  const double tn = s.last_time_s();
-  double c = 0, sn = 0, norm = 0;
-  for (const Impulse& i : s.impulses()) {
-    const double x =
-        i.amplitude * std::pow(i.time_s / tn, k) * std::exp(-zeta * w * (tn - i.time_s));
-    c += x * std::cos(w * q * i.time_s);
-    sn += x * std::sin(w * q * i.time_s);
-    norm += std::abs(i.amplitude);
-  }
-  return std::hypot(c, sn) / norm;
-}
-
 void add(std::vector<ConstraintCheck>& out, std::string name, double value, double target,
          bool limit = false) {
   const double r = limit ? std::max(0.0, value - target) : std::abs(value - target);
@@ -75,7 +59,7 @@ std::vector<ConstraintCheck> checks_for(const Shaper& s, int humps) {
                                                                             : 0;
       for (int k = 1; k <= d; ++k)
         add(out, "derivative " + std::to_string(k) + " of the vibration vector at the mode",
-            vector_derivative(q, f, z, k), 0.0);
+            vibration_derivative(q, f, z, k), 0.0);
       break;
     }
     case Family::kEi:
@@ -305,7 +289,7 @@ Expected<Shaper> design(Family family, const std::vector<Mode>& modes, MultiMode
     }
     if (family == Family::kZvd && multi == MultiMode::kDirect)
       add(out.checks, "derivative 1 of the vibration vector at mode " + std::to_string(i),
-          vector_derivative(out.sequence, modes[i].frequency_hz, modes[i].zeta, 1), 0.0);
+          vibration_derivative(out.sequence, modes[i].frequency_hz, modes[i].zeta, 1), 0.0);
   }
   for (const ConstraintCheck& c : out.checks)
     if (!(c.residual <= 1e-9))

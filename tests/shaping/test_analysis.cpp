@@ -126,3 +126,13 @@ TEST(ResidualSlope, MatchesCentralDifferences) {
   // A hump: EI's slope at the modelling frequency is zero.
   EXPECT_NEAR(residual_slope(ei_undamped(2.0, 0.05), 2.0, 0.0), 0.0, 1e-13);
 }
+
+TEST(VibrationDerivative, ZeroExactlyWhereTheZvFamilyPromises) {
+  // ZV meets no derivative constraint, ZVD the first, ZVDD the first two (damped, exact forms).
+  const double f = 1.7, z = 0.12;
+  EXPECT_GT(vibration_derivative(zv(f, z), f, z, 1), 0.1);
+  EXPECT_LT(vibration_derivative(zvd(f, z), f, z, 1), 1e-15);
+  EXPECT_GT(vibration_derivative(zvd(f, z), f, z, 2), 0.01);
+  EXPECT_LT(vibration_derivative(zvdd(f, z), f, z, 2), 1e-15);
+  EXPECT_THROW((void)vibration_derivative(zv(f, z), f, z, 0), std::invalid_argument);
+}

@@ -29,6 +29,13 @@ void residual_vibration(const ImpulseSequence& seq, const double* frequency_hz, 
 /// At an exact zero of V the slope is not defined and 0 is returned.
 double residual_slope(const ImpulseSequence& seq, double frequency_hz, double zeta);
 
+/// Magnitude of the k-th frequency derivative of the vibration vector at a mode,
+/// |sum A_i (t_i / t_n)^k exp(-zeta w (t_n - t_i)) exp(i w_d t_i)| / sum |A_i|: zero when the
+/// shaper meets k derivative constraints (ZVD: k = 1, ZVDD: k = 1, 2, ...). order k in [1, 8];
+/// same validation as residual_vibration. A sequence of one impulse at t = 0 returns 0.
+double vibration_derivative(const ImpulseSequence& seq, double frequency_hz, double zeta,
+                            int order);
+
 struct SensitivityPoint {
   double frequency_hz = 0.0;
   double residual = 0.0;  ///< fraction of the unshaped vibration
