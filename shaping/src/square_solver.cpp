@@ -231,11 +231,17 @@ Expected<SquareSolution> continue_in_zeta(const SquareProblem& problem, double f
   double err = newton(z, L, zeta_from, sol.newton_iterations);
   double done = zeta_from, step = 0.05;
   const double dir = zeta_to >= zeta_from ? 1.0 : -1.0;
+  // Secant predictor: extrapolate the last two solutions along zeta before each Newton solve.
+  Eigen::VectorXd z_prev = z;
+  double zeta_prev = done;
   while (err < kConverged && std::abs(zeta_to - done) > 0) {
     const double next = dir > 0 ? std::min(zeta_to, done + step) : std::max(zeta_to, done - step);
     Eigen::VectorXd trial = z;
+    if (done != zeta_prev) trial += (z - z_prev) * ((next - done) / (done - zeta_prev));
     const double e = newton(trial, L, next, sol.newton_iterations);
     if (e < kConverged) {
+      z_prev = z;
+      zeta_prev = done;
       z = trial;
       done = next;
       err = e;
