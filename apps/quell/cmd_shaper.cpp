@@ -140,9 +140,9 @@ void run_design(const DesignArgs& a) {
   if (shaping::uses_vtol(family)) std::cout << ", V " << format_number(spec.vtol);
   if (shaping::uses_peak(family)) std::cout << ", P " << format_number(spec.peak);
   std::cout << " (" << shaping::to_string(s.method) << ")\n";
-  std::cout << "  time_s        amplitude\n";
+  std::cout << "  time_s                  amplitude\n";
   for (const auto& i : s.sequence.impulses())
-    std::cout << "  " << std::left << std::setw(14) << format_number(i.time_s)
+    std::cout << "  " << std::left << std::setw(24) << format_number(i.time_s)
               << format_number(i.amplitude) << '\n';
   std::cout << "duration_s " << format_number(s.sequence.duration_s()) << '\n';
 }
@@ -260,7 +260,8 @@ void add_shaper_commands(CLI::App& app) {
   shaper->require_subcommand(1);
 
   auto d = std::make_shared<DesignArgs>();
-  auto* design = shaper->add_subcommand("design", "design a shaper of a family for one mode");
+  auto* design =
+      shaper->add_subcommand("design", "design a shaper of a family for one or more modes");
   design
       ->add_option(
           "family", d->family,
