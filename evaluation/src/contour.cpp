@@ -143,6 +143,12 @@ ResidualStats residual_after(const Trajectory& response, const Trajectory& comma
   require_finite(kWhere, "rest_s", rest_s, "s");
   if (response.axis_count() != command.axis_count() || response.size() != command.size())
     fail_input(kWhere, "response and command must have the same axes and samples");
+  if (response.t0_s != command.t0_s || response.dt_s != command.dt_s)
+    fail_input(kWhere, "response (t0_s = " + format_number(response.t0_s) +
+                           " s, dt_s = " + format_number(response.dt_s) +
+                           " s) and command (t0_s = " + format_number(command.t0_s) +
+                           " s, dt_s = " + format_number(command.dt_s) +
+                           " s) must share one time grid");
   ResidualStats s;
   s.rest_s = rest_s;
   s.per_axis_max_m.assign(response.axis_count(), 0.0);

@@ -162,3 +162,16 @@ TEST(ResidualAfter, RejectsBadInputWithMessages) {
 
 }  // namespace
 }  // namespace quell::evaluation
+
+TEST(ResidualAfter, ResponseAndCommandMustShareTheTimeGrid) {
+  quell::Trajectory response{0.0, 0.01, {{0.0, 1.0, 1.0}}};
+  quell::Trajectory command{0.0, 0.02, {{0.0, 1.0, 1.0}}};
+  EXPECT_THROW((void)quell::evaluation::residual_after(response, command, 0.0),
+               std::invalid_argument);
+  command.dt_s = 0.01;
+  command.t0_s = 0.5;
+  EXPECT_THROW((void)quell::evaluation::residual_after(response, command, 0.0),
+               std::invalid_argument);
+  command.t0_s = 0.0;
+  EXPECT_NO_THROW((void)quell::evaluation::residual_after(response, command, 0.0));
+}

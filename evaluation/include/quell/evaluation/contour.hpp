@@ -69,8 +69,8 @@ struct ResidualStats {
   std::vector<double> per_axis_max_m;
 };
 
-/// Throws std::invalid_argument when the axis counts or lengths differ, or no sample lies
-/// at or after rest_s.
+/// Throws std::invalid_argument when the axis counts, lengths or time grids differ, or no sample
+/// lies at or after rest_s.
 ResidualStats residual_after(const Trajectory& response, const Trajectory& command, double rest_s);
 
 }  // namespace quell::evaluation
