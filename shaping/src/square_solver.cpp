@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <string>
 
 #include <Eigen/Dense>
@@ -117,6 +118,131 @@ Eigen::VectorXd residuals(const Eigen::VectorXd& z, const Layout& L, double zeta
   return f;
 }
 
+// The analytic Jacobian of residuals(). Writing each impulse's term of C + iS at ratio r as
+// A_i exp(lambda_i r), lambda_i = -zeta (tau_n - tau_i) + i q tau_i, the derivatives are
+//   by A_i:     exp(lambda_i r)
+//   by tau_i:   A_i r (zeta + i q) exp(lambda_i r)   (own term; tau_1 = 0 is not an unknown)
+//   by tau_n:   additionally -zeta r (C + iS)         (tau_n sits in every exponent)
+//   by r:       sum A_i lambda_i exp(lambda_i r)      (= dC + i dS)
+// and those of dC + i dS = sum A_i lambda_i exp(lambda_i r) follow from the same rules, with
+// the second derivative by r, sum A_i lambda_i^2 exp(lambda_i r), for the hump slopes.
+Eigen::MatrixXd jacobian(const Eigen::VectorXd& z, const Layout& L, double zeta) {
+  using Cx = std::complex<double>;
+  const SquareProblem& p = *L.p;
+  const auto m = static_cast<Eigen::Index>(L.unknowns());
+  Eigen::MatrixXd jac = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(L.equations()), m);
+  const std::size_t n = L.n;
+  const double tau_n = L.tau(z, n - 1);
+  const auto amp_col = [&](std::size_t i) { return static_cast<Eigen::Index>(i); };
+  const auto tau_col = [&](std::size_t i) {
+    return static_cast<Eigen::Index>(L.time_offset() + i - 1);
+  };
+  const Eigen::Index last_col = tau_col(n - 1);
+  std::vector<Cx> lam(n), ex(n);
+  Eigen::VectorXcd dv(m), dvp(m);
+  Eigen::Index k = 0;
+
+  auto terms = [&](double r, double mode_zeta) {
+    const double q = std::sqrt(1.0 - mode_zeta * mode_zeta);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double tau = L.tau(z, i);
+      lam[i] = Cx(-mode_zeta * (tau_n - tau), q * tau);
+      ex[i] = std::polar(std::exp(-mode_zeta * r * (tau_n - tau)), r * q * tau);
+    }
+    return Cx(mode_zeta, q);  // d lambda_i / d tau_i
+  };
+  auto put_pair = [&](const Eigen::VectorXcd& d) {
+    jac.row(k++) = d.real().transpose();
+    jac.row(k++) = d.imag().transpose();
+  };
+  // Fills dv (of C + iS) and dvp (of dC + i dS) at ratio r; `ratio_col` < 0 when r is fixed.
+  auto feature = [&](double r, Eigen::Index ratio_col, Cx& v, Cx& vp) {
+    const Cx dl = terms(r, zeta);
+    v = vp = 0.0;
+    Cx vpp = 0.0;
+    dv.setZero();
+    dvp.setZero();
+    for (std::size_t i = 0; i < n; ++i) {
+      const double a = L.amp(z, i);
+      const Cx t = a * ex[i];
+      v += t;
+      vp += lam[i] * t;
+      vpp += lam[i] * lam[i] * t;
+      if (L.free_amps) {
+        dv(amp_col(i)) = ex[i];
+        dvp(amp_col(i)) = lam[i] * ex[i];
+      }
+      if (i > 0) {
+        dv(tau_col(i)) = r * dl * t;
+        dvp(tau_col(i)) = dl * (1.0 + lam[i] * r) * t;
+      }
+    }
+    dv(last_col) += -zeta * r * v;
+    dvp(last_col) += -zeta * (v + r * vp);
+    if (ratio_col >= 0) {
+      dv(ratio_col) = vp;
+      dvp(ratio_col) = vpp;
+    }
+  };
+  auto hump_at = [&](double r, Eigen::Index ratio_col) {
+    Cx v, vp;
+    feature(r, ratio_col, v, vp);
+    for (Eigen::Index j = 0; j < m; ++j) {
+      jac(k, j) = 2.0 * (v.real() * dv(j).real() + v.imag() * dv(j).imag());
+      jac(k + 1, j) = dv(j).real() * vp.real() + dv(j).imag() * vp.imag() +
+                      v.real() * dvp(j).real() + v.imag() * dvp(j).imag();
+    }
+    k += 2;
+  };
+  auto zero_at = [&](double r, Eigen::Index ratio_col) {
+    Cx v, vp;
+    feature(r, ratio_col, v, vp);
+    put_pair(dv);
+  };
+  // Moments sum A_i rho_i^d exp(lambda_i r), rho_i = tau_i / tau_n, at a fixed ratio.
+  auto zero_with_derivatives = [&](double r, double mode_zeta, int derivatives) {
+    const Cx dl = terms(r, mode_zeta);
+    const double tn = std::max(tau_n, 1e-300);
+    for (int d = 0; d <= derivatives; ++d) {
+      dv.setZero();
+      Cx mom = 0.0;
+      for (std::size_t i = 0; i < n; ++i) {
+        const double a = L.amp(z, i), rho = L.tau(z, i) / tn;
+        const double w = std::pow(rho, d);
+        mom += a * w * ex[i];
+        if (L.free_amps) dv(amp_col(i)) = w * ex[i];
+        if (i > 0) {
+          const double dw = d == 0 ? 0.0 : d * std::pow(rho, d - 1) / tn;
+          dv(tau_col(i)) = a * (dw + w * r * dl) * ex[i];
+        }
+      }
+      dv(last_col) += -(d / tn + mode_zeta * r) * mom;
+      put_pair(dv);
+    }
+  };
+
+  if (L.free_amps) {
+    jac.row(k).head(static_cast<Eigen::Index>(n)).setOnes();
+    ++k;
+  }
+  if (p.at_model == ModelCondition::kZero) {
+    zero_with_derivatives(1.0, zeta, p.model_derivatives);
+  } else {
+    hump_at(1.0, -1);
+  }
+  for (const ExtraModeZero& mode : p.extra_modes)
+    zero_with_derivatives(mode.ratio, mode.zeta, mode.derivatives);
+  for (std::size_t j = 0; j < p.free_zeros; ++j) {
+    const auto c = static_cast<Eigen::Index>(L.zero_offset() + j);
+    zero_at(z(c), c);
+  }
+  for (std::size_t j = 0; j < p.free_humps; ++j) {
+    const auto c = static_cast<Eigen::Index>(L.hump_offset() + j);
+    hump_at(z(c), c);
+  }
+  return jac;
+}
+
 Layout layout_of(const SquareProblem& p) {
   Layout L;
   L.p = &p;
@@ -153,14 +279,7 @@ double newton(Eigen::VectorXd& z, const Layout& L, double zeta, int& iterations)
   Eigen::VectorXd f = residuals(z, L, zeta);
   Eigen::MatrixXd jac(m, m);
   for (int it = 0; it < 30 && f.lpNorm<Eigen::Infinity>() > 1e-14; ++it) {
-    // Forward differences: half the cost of central ones; Newton still converges to the
-    // 1e-12 target because the Jacobian's 1e-7-relative error only slows the last step.
-    for (Eigen::Index j = 0; j < m; ++j) {
-      const double h = 1e-7 * std::max(1.0, std::abs(z(j)));
-      Eigen::VectorXd zp = z;
-      zp(j) += h;
-      jac.col(j) = (residuals(zp, L, zeta) - f) / h;
-    }
+    jac = jacobian(z, L, zeta);
     const Eigen::VectorXd step = jac.partialPivLu().solve(-f);
     if (!step.allFinite()) break;
     double lambda = 1.0;

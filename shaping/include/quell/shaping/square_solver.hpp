@@ -3,7 +3,7 @@
 /// which amplitudes are fixed, which zeros and humps the sensitivity curve has) makes the
 /// constraints a square nonlinear system. Solved by damped Newton on the non-dimensional
 /// unknowns (amplitudes, times w_m t, and the unknown zero and hump frequency ratios), with a
-/// forward-difference Jacobian, from a warm start; every solution is verified by the caller.
+/// analytic Jacobian, from a warm start; every solution is verified by the caller.
 ///
 /// Equations (C + iS = sum A_i exp(-zeta r (tau_n - tau_i)) exp(i r sqrt(1 - zeta^2) tau_i),
 /// r = w / w_m, tau = w_m t):

@@ -1,0 +1,165 @@
+// Newton with the square solver's analytic Jacobian: from perturbed good starts it converges
+// quadratically, so each problem class reaches the 1e-12 target in a handful of iterations.
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "quell/shaping/hump_ei.hpp"
+#include "quell/shaping/multi_mode.hpp"
+#include "quell/shaping/negative.hpp"
+#include "quell/shaping/square_solver.hpp"
+
+using namespace quell::shaping;
+
+namespace {
+
+constexpr int kMaxIterations = 6;  // 4-5 measured from the 2e-3 perturbations
+
+// Relative perturbation of every unknown (amplitudes only when they are free; t_1 stays 0).
+SquareState perturbed(const SquareProblem& p, SquareState s, double size, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-size, size);
+  for (std::size_t i = 0; i < s.impulses.size(); ++i) {
+    if (p.fixed_amplitudes.empty()) s.impulses[i].amplitude *= 1.0 + u(rng);
+    if (i > 0) s.impulses[i].time_s *= 1.0 + u(rng);
+  }
+  for (double& r : s.zero_ratios) r *= 1.0 + u(rng);
+  for (double& r : s.hump_ratios) r *= 1.0 + u(rng);
+  return s;
+}
+
+// Solves from several perturbations of `exact` and checks fast convergence back to it.
+void expect_fast_convergence(const SquareProblem& p, double f, double zeta,
+                             const SquareState& exact, double size = 2e-3) {
+  const double t_end = exact.impulses.back().time_s;
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const auto solved = solve_square(p, f, zeta, perturbed(p, exact, size, seed));
+    ASSERT_TRUE(solved) << solved.error().reason;
+    EXPECT_LT(solved->max_equation_error, 1e-12);
+    EXPECT_LE(solved->newton_iterations, kMaxIterations);
+    const SquareState& st = solved->state;
+    ASSERT_EQ(st.impulses.size(), exact.impulses.size());
+    for (std::size_t i = 0; i < st.impulses.size(); ++i) {
+      EXPECT_NEAR(st.impulses[i].time_s, exact.impulses[i].time_s, 1e-8 * t_end);
+      EXPECT_NEAR(st.impulses[i].amplitude, exact.impulses[i].amplitude, 1e-8);
+    }
+    for (std::size_t j = 0; j < st.zero_ratios.size(); ++j)
+      EXPECT_NEAR(st.zero_ratios[j], exact.zero_ratios[j], 1e-8);
+    for (std::size_t j = 0; j < st.hump_ratios.size(); ++j)
+      EXPECT_NEAR(st.hump_ratios[j], exact.hump_ratios[j], 1e-8);
+  }
+}
+
+// The square problem solve_hump_ei builds, and its verified solution as a state.
+void check_hump_ei(int humps, double f, double zeta, double vtol) {
+  SCOPED_TRACE("humps " + std::to_string(humps) + ", zeta " + std::to_string(zeta));
+  const auto ref = solve_hump_ei(humps, f, zeta, vtol);
+  ASSERT_TRUE(ref) << ref.error().reason;
+  SquareProblem p;
+  p.impulses = static_cast<std::size_t>(humps) + 2;
+  p.at_model = humps % 2 == 0 ? ModelCondition::kZero : ModelCondition::kHump;
+  p.vtol = vtol;
+  p.free_zeros = ref->zero_ratios.size();
+  p.free_humps = ref->hump_ratios.size();
+  const SquareState exact{ref->sequence.impulses(), ref->zero_ratios, ref->hump_ratios};
+  expect_fast_convergence(p, f, zeta, exact);
+}
+
+}  // namespace
+
+TEST(SquareJacobian, FreeAmplitudesHumpAtModelWithFreeZerosAndHumps) {
+  check_hump_ei(1, 2.0, 0.1, 0.05);
+  check_hump_ei(3, 2.0, 0.1, 0.05);
+  check_hump_ei(3, 1.5, 0.2, 0.05);
+  check_hump_ei(3, 1.0, 0.0, 0.05);
+}
+
+TEST(SquareJacobian, FreeAmplitudesZeroAtModelWithFreeZerosAndHumps) {
+  check_hump_ei(2, 3.0, 0.15, 0.05);
+  check_hump_ei(4, 1.0, 0.1, 0.05);
+}
+
+TEST(SquareJacobian, FixedAmplitudesZeroWithDerivative) {
+  // Negative ZVD: [P, -2P, 2P, -2P, P+1], zero vibration and zero derivative at the mode.
+  for (double peak : {1.0, 2.0, 1.5}) {
+    for (double zeta : {0.0, 0.1, 0.2}) {
+      SCOPED_TRACE("peak " + std::to_string(peak) + ", zeta " + std::to_string(zeta));
+      const auto ref = solve_negative(NegativeKind::kZvd, 2.0, zeta, peak);
+      ASSERT_TRUE(ref) << ref.error().reason;
+      SquareProblem p;
+      p.fixed_amplitudes = negative_amplitudes(NegativeKind::kZvd, peak);
+      ASSERT_EQ(p.fixed_amplitudes,
+                (std::vector<double>{peak, -2 * peak, 2 * peak, -2 * peak, peak + 1}));
+      p.impulses = p.fixed_amplitudes.size();
+      p.model_derivatives = 1;
+      expect_fast_convergence(p, 2.0, zeta, {ref->sequence.impulses(), {}, {}});
+    }
+  }
+}
+
+TEST(SquareJacobian, FixedAmplitudesHumpAtModelWithTwoFreeZeros) {
+  // Negative EI: hump at the mode, zeros at one lower and one higher frequency.
+  for (double peak : {1.0, 2.0}) {
+    for (double zeta : {0.0, 0.1}) {
+      SCOPED_TRACE("peak " + std::to_string(peak) + ", zeta " + std::to_string(zeta));
+      const auto ref = solve_negative(NegativeKind::kEi, 1.0, zeta, peak, 0.05);
+      ASSERT_TRUE(ref) << ref.error().reason;
+      SquareProblem p;
+      p.fixed_amplitudes = negative_amplitudes(NegativeKind::kEi, peak);
+      p.impulses = p.fixed_amplitudes.size();
+      p.at_model = ModelCondition::kHump;
+      p.vtol = 0.05;
+      p.free_zeros = 2;
+      expect_fast_convergence(p, 1.0, zeta, {ref->sequence.impulses(), ref->zero_ratios, {}});
+    }
+  }
+}
+
+TEST(SquareJacobian, ExtraModeWithDerivative) {
+  // Two-mode ZVD direct: five free impulses, zero + derivative at both modes, each with its
+  // own damping.
+  const std::vector<std::pair<Mode, Mode>> cases{
+      {{1.0, 0.05}, {2.7, 0.1}}, {{2.0, 0.0}, {5.0, 0.0}}, {{1.0, 0.1}, {2.4, 0.02}}};
+  for (const auto& [lo, hi] : cases) {
+    SCOPED_TRACE("modes " + std::to_string(lo.frequency_hz) + ", " +
+                 std::to_string(hi.frequency_hz));
+    const auto ref = solve_two_mode_direct(lo, hi, 1);
+    ASSERT_TRUE(ref) << ref.error().reason;
+    SquareProblem p;
+    p.impulses = 5;
+    p.model_derivatives = 1;
+    p.extra_modes = {{hi.frequency_hz / lo.frequency_hz, hi.zeta, 1}};
+    expect_fast_convergence(p, lo.frequency_hz, lo.zeta, {ref->sequence.impulses(), {}, {}});
+  }
+}
+
+TEST(SquareJacobian, ExactStartNeedsAtMostOneStep) {
+  const auto ref = solve_hump_ei(3, 1.0, 0.1, 0.05);
+  ASSERT_TRUE(ref) << ref.error().reason;
+  SquareProblem p;
+  p.impulses = 5;
+  p.at_model = ModelCondition::kHump;
+  p.free_zeros = ref->zero_ratios.size();
+  p.free_humps = ref->hump_ratios.size();
+  const auto solved =
+      solve_square(p, 1.0, 0.1, {ref->sequence.impulses(), ref->zero_ratios, ref->hump_ratios});
+  ASSERT_TRUE(solved) << solved.error().reason;
+  EXPECT_LT(solved->max_equation_error, 1e-12);
+  EXPECT_LE(solved->newton_iterations, 1);
+}
+
+TEST(SquareJacobian, ContinuationInZetaStillConverges) {
+  // UMZV-like: fixed [1, -1, 1], zero vibration, continued from the undamped solution.
+  SquareProblem p;
+  p.fixed_amplitudes = {1.0, -1.0, 1.0};
+  p.impulses = 3;
+  SquareState s0;
+  s0.impulses = {{0.0, 1.0}, {1.0 / 6, -1.0}, {1.0 / 3, 1.0}};
+  const auto solved = continue_in_zeta(p, 1.0, 0.0, 0.3, s0);
+  ASSERT_TRUE(solved) << solved.error().reason;
+  EXPECT_LT(solved->max_equation_error, 1e-12);
+}
