@@ -96,27 +96,15 @@ Expected<MultiModeSolution> solve_two_mode_direct(const Mode& a, const Mode& b, 
   }
   if (!solved) {
     // Continuation: scale both dampings together from 0.
-    SquareState st{undamped.impulses(), {}, {}};
-    double lam = 0.0, step = 0.25;
-    int iterations = 0;
-    SquareSolution last;
-    while (lam < 1.0) {
-      const double next = std::min(1.0, lam + step);
-      p.extra_modes[0].zeta = next * hi.zeta;
-      auto r = solve_square(p, lo.frequency_hz, next * lo.zeta, st);
-      if (r) {
-        st = r->state;
-        iterations += r->newton_iterations;
-        last = *r;
-        lam = next;
-        step = std::min(0.5, 1.5 * step);
-      } else if ((step *= 0.5) < 1e-4) {
-        return no_solution("continuation in damping stopped at " + format_number(lam) +
-                           " of the way");
-      }
-    }
-    last.newton_iterations = iterations;
-    solved = last;
+    const Homotopy path{[&](double lam) {
+                          SquareProblem q = p;
+                          q.extra_modes[0].zeta = lam * hi.zeta;
+                          return q;
+                        },
+                        [&](double lam) { return lam * lo.zeta; }};
+    auto cont = continue_along(path, lo.frequency_hz, {undamped.impulses(), {}, {}});
+    if (!cont) return no_solution("continuation in damping: " + cont.error().reason);
+    solved = *cont;
   }
   const auto& imps = solved->state.impulses;
   for (std::size_t i = 0; i < imps.size(); ++i) {

@@ -219,49 +219,22 @@ Expected<NegativeSolution> solve_negative(NegativeKind kind, double frequency_hz
   const double v0 = kind == NegativeKind::kEi ? (vtol < 0.075 ? 0.05 : 0.10) : vtol;
   auto base = negative_table_fit(kind, frequency_hz, zeta, p0, v0);
   if (!base) return no_solution("no tabulated shaper to start the continuation from");
-  SquareProblem q = p;
-  auto set_params = [&](double lam) {
-    q.fixed_amplitudes = negative_amplitudes(kind, p0 + lam * (peak - p0));
-    q.vtol = v0 + lam * (vtol - v0);
-  };
-  set_params(0.0);
-  SquareState st;
-  {
-    const double v_save = vtol;
-    SquareState guess;
-    guess.impulses = base->impulses();
-    if (kind == NegativeKind::kEi) {
-      const double dw = std::atan(2 * std::sqrt(v0) / (1 - v0)) / kPi / (p0 * (1 - zeta));
-      guess.zero_ratios = {1 - dw, 1 + dw};
-    }
-    (void)v_save;
-    auto first = solve_square(q, frequency_hz, zeta, guess);
-    if (!first) return no_solution("the tabulated start did not converge: " + first.error().reason);
-    st = first->state;
+  const Homotopy path{[&](double lam) {
+                        SquareProblem q = p;
+                        q.fixed_amplitudes = negative_amplitudes(kind, p0 + lam * (peak - p0));
+                        q.vtol = v0 + lam * (vtol - v0);
+                        return q;
+                      },
+                      [zeta](double) { return zeta; }};
+  SquareState guess;
+  guess.impulses = base->impulses();
+  if (kind == NegativeKind::kEi) {
+    const double dw = std::atan(2 * std::sqrt(v0) / (1 - v0)) / kPi / (p0 * (1 - zeta));
+    guess.zero_ratios = {1 - dw, 1 + dw};
   }
-  double lam = 0.0, step = 0.25;
-  int iterations = 0;
-  SquareSolution last;
-  while (lam < 1.0) {
-    const double next = std::min(1.0, lam + step);
-    set_params(next);
-    SquareState guess = st;
-    for (std::size_t i = 0; i < guess.impulses.size(); ++i)
-      guess.impulses[i].amplitude = q.fixed_amplitudes[i];
-    auto r = solve_square(q, frequency_hz, zeta, guess);
-    if (r) {
-      st = r->state;
-      iterations += r->newton_iterations;
-      last = *r;
-      lam = next;
-      step = std::min(0.5, step * 1.5);
-    } else if ((step *= 0.5) < 1e-4) {
-      return no_solution("continuation in P and V stopped at " + format_number(lam) +
-                         " of the way: " + r.error().reason);
-    }
-  }
-  last.newton_iterations = iterations;
-  return finish(q, last, frequency_hz, zeta, peak, true);
+  auto solved = continue_along(path, frequency_hz, guess);
+  if (!solved) return no_solution("continuation in P and V: " + solved.error().reason);
+  return finish(path.problem(1.0), *solved, frequency_hz, zeta, peak, true);
 }
 
 Expected<NegativeSolution> solve_umzv(double frequency_hz, double zeta) {

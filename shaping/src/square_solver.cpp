@@ -339,43 +339,66 @@ Expected<SquareSolution> solve_square(const SquareProblem& problem, double frequ
   return sol;
 }
 
-Expected<SquareSolution> continue_in_zeta(const SquareProblem& problem, double frequency_hz,
-                                          double zeta_from, double zeta_to,
-                                          const SquareState& start) {
-  check_square(problem);
-  const Layout L = layout_of(problem);
+Expected<SquareSolution> continue_along(const Homotopy& path, double frequency_hz,
+                                        const SquareState& start, double first_step,
+                                        double max_step) {
+  constexpr const char* kWhere = "shaping::continue_along";
+  require_in_range(kWhere, "first_step", first_step, 0.0, false, 1.0, true);
+  require_in_range(kWhere, "max_step", max_step, 0.0, false, 1.0, true);
   const double w_m = rad_per_s(frequency_hz);
-  Eigen::VectorXd z = pack(L, start, w_m);
+  SquareProblem p = path.problem(0.0);
+  check_square(p);
+  const std::size_t unknowns = layout_of(p).unknowns();
+  Eigen::VectorXd z = pack(layout_of(p), start, w_m);
   SquareSolution sol;
-  double err = newton(z, L, zeta_from, sol.newton_iterations);
-  double done = zeta_from, step = 0.05;
-  const double dir = zeta_to >= zeta_from ? 1.0 : -1.0;
-  // Secant predictor: extrapolate the last two solutions along zeta before each Newton solve.
+  double err = newton(z, layout_of(p), path.zeta(0.0), sol.newton_iterations);
+  if (!(err < kConverged))
+    return no_solution(
+        "Newton did not converge at the start of the continuation (max equation error " +
+        format_number(err) + ")");
+  double done = 0.0, step = first_step, lam_prev = 0.0;
   Eigen::VectorXd z_prev = z;
-  double zeta_prev = done;
-  while (err < kConverged && std::abs(zeta_to - done) > 0) {
-    const double next = dir > 0 ? std::min(zeta_to, done + step) : std::max(zeta_to, done - step);
+  while (done < 1.0) {
+    const double next = std::min(1.0, done + step);
+    SquareProblem pn = path.problem(next);
+    check_square(pn);
+    if (layout_of(pn).unknowns() != unknowns)
+      fail_input(kWhere, "the homotopy changes the number of unknowns along the way");
     Eigen::VectorXd trial = z;
-    if (done != zeta_prev) trial += (z - z_prev) * ((next - done) / (done - zeta_prev));
-    const double e = newton(trial, L, next, sol.newton_iterations);
+    if (done > lam_prev) trial += (z - z_prev) * ((next - done) / (done - lam_prev));
+    const double e = newton(trial, layout_of(pn), path.zeta(next), sol.newton_iterations);
     if (e < kConverged) {
       z_prev = z;
-      zeta_prev = done;
+      lam_prev = done;
       z = trial;
       done = next;
       err = e;
-      step = std::min(0.1, step * 2.0);
-    } else if ((step *= 0.5) < 1e-5) {
-      err = e;
-      break;
+      p = std::move(pn);
+      step = std::min(max_step, 2.0 * step);
+    } else if ((step *= 0.5) < 1e-4) {
+      return no_solution("continuation stopped " + format_number(done) +
+                         " of the way (max equation error " + format_number(e) + ")");
     }
   }
-  if (!(err < kConverged))
-    return no_solution("Newton did not converge beyond zeta = " + format_number(done) +
-                       " (max equation error " + format_number(err) + ")");
   sol.max_equation_error = err;
-  sol.state = unpack(L, z, w_m);
+  sol.state = unpack(layout_of(p), z, w_m);
   return sol;
+}
+
+Expected<SquareSolution> continue_in_zeta(const SquareProblem& problem, double frequency_hz,
+                                          double zeta_from, double zeta_to,
+                                          const SquareState& start) {
+  require_damping("shaping::continue_in_zeta", "zeta_from", zeta_from);
+  require_damping("shaping::continue_in_zeta", "zeta_to", zeta_to);
+  const double span = std::abs(zeta_to - zeta_from);
+  const Homotopy path{[&problem](double) { return problem; },
+                      [=](double lam) { return zeta_from + lam * (zeta_to - zeta_from); }};
+  auto r = continue_along(path, frequency_hz, start, span > 0 ? std::min(1.0, 0.05 / span) : 1.0,
+                          span > 0 ? std::min(1.0, 0.1 / span) : 1.0);
+  if (!r)
+    return no_solution("continuation in zeta from " + format_number(zeta_from) + " to " +
+                       format_number(zeta_to) + ": " + r.error().reason);
+  return r;
 }
 
 }  // namespace quell::shaping

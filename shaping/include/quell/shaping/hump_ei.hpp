@@ -11,9 +11,10 @@
 /// solved by damped Newton (square_solver.hpp) from the undamped equiripple closed form
 /// (ei_multi_hump_undamped) with continuation in zeta.
 /// This is the first piece of the design engine; the general engine (issue 3) replaces it.
-/// Measured domain (largest zeta with a solution): V = 0.05: Q=1 0.54, Q=2 0.44, Q=3 0.27;
-/// V = 0.1: Q=1 0.59, Q=2 0.29, Q=3 0.20. Beyond it the outermost upper zero runs off to
-/// infinity (the damped curve no longer returns to zero there) and no solution is returned.
+/// Measured domain (largest zeta with a solution): V = 0.05: Q=1 0.69, Q=2 0.45, Q=3 0.28;
+/// V = 0.1: Q=1 0.59, Q=2 0.29, Q=3 0.21 (bisection on zeta). Beyond it the outermost upper zero
+/// runs off to infinity (the damped curve no longer returns to zero there) and no solution is
+/// returned.
 
 #include <vector>
 

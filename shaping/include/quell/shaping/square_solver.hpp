@@ -15,6 +15,7 @@
 /// Unknowns: free amplitudes, tau_2..tau_n (tau_1 = 0), zero ratios, hump ratios.
 
 #include <cstddef>
+#include <functional>
 #include <vector>
 
 #include "quell/core/expected.hpp"
@@ -74,8 +75,22 @@ void check_square(const SquareProblem& problem);
 Expected<SquareSolution> solve_square(const SquareProblem& problem, double frequency_hz,
                                       double zeta, const SquareState& start);
 
-/// Newton continuation in damping from a solution at zeta_from to zeta_to (steps halved on
-/// failure, down to 1e-5).
+/// A path of problems for lambda in [0, 1]: the problem (same unknowns all along; fixed
+/// amplitudes, vtol or extra modes may move) and the modelling damping at lambda.
+struct Homotopy {
+  std::function<SquareProblem(double)> problem;
+  std::function<double(double)> zeta;
+};
+
+/// Newton continuation along a homotopy: Newton at lambda = 0 from `start`, then steps in
+/// lambda with a secant predictor, doubled after success (up to max_step) and halved on
+/// failure (no solution below 1e-4). The one continuation mechanism of the engine.
+Expected<SquareSolution> continue_along(const Homotopy& path, double frequency_hz,
+                                        const SquareState& start, double first_step = 0.25,
+                                        double max_step = 0.5);
+
+/// Continuation in damping from zeta_from to zeta_to (continue_along with steps of 0.05 in
+/// zeta growing to 0.1).
 Expected<SquareSolution> continue_in_zeta(const SquareProblem& problem, double frequency_hz,
                                           double zeta_from, double zeta_to,
                                           const SquareState& start);
