@@ -1,5 +1,6 @@
 // quell shaper design | analyze
 
+#include <cmath>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -41,17 +42,13 @@ shaping::LowPass parse_lowpass(const std::string& text, std::optional<double> ra
   if (!rate)
     fail_input("quell shaper design",
                "--lowpass needs --lowpass-rate HZ (the filter's sample rate)");
-  double pass = 0, stop = 0;
-  int taps = 0;
-  try {
-    std::size_t used = 0;
-    pass = std::stod(text.substr(0, a), &used);
-    stop = std::stod(text.substr(a + 1, b - a - 1));
-    taps = std::stoi(text.substr(b + 1));
-  } catch (const std::exception&) {
-    fail_input("quell shaper design",
-               "--lowpass = '" + text + "' must be PASS_HZ:STOP_HZ:TAPS with numbers");
-  }
+  constexpr const char* kWhere = "quell shaper design";
+  const double pass = parse_number(kWhere, "--lowpass PASS_HZ", text.substr(0, a));
+  const double stop = parse_number(kWhere, "--lowpass STOP_HZ", text.substr(a + 1, b - a - 1));
+  const double taps_d = parse_number(kWhere, "--lowpass TAPS", text.substr(b + 1));
+  if (!(taps_d == std::floor(taps_d)) || std::abs(taps_d) > 1e6)
+    fail_input(kWhere, "--lowpass TAPS = " + format_number(taps_d) + " must be a whole number");
+  const int taps = static_cast<int>(taps_d);
   return shaping::design_lowpass(pass, stop, taps, *rate);
 }
 

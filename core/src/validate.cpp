@@ -21,6 +21,17 @@ void fail_input(std::string_view where, std::string_view what) {
   throw std::invalid_argument(msg);
 }
 
+double parse_number(std::string_view where, std::string_view name, std::string_view text) {
+  std::string_view s = text;
+  while (!s.empty() && s.front() == ' ') s.remove_prefix(1);
+  while (!s.empty() && s.back() == ' ') s.remove_suffix(1);
+  double v = 0.0;
+  const auto res = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (s.empty() || res.ec != std::errc() || res.ptr != s.data() + s.size())
+    fail_input(where, std::string(name) + " = '" + std::string(text) + "' is not a number");
+  return v;
+}
+
 namespace {
 std::string describe(std::string_view name, double value, std::string_view unit) {
   std::string s(name);

@@ -1,6 +1,5 @@
 #include "quell/io/shaper_json.hpp"
 
-#include <charconv>
 #include <string>
 #include <vector>
 
@@ -62,19 +61,6 @@ shaping::ImpulseSequence sequence_from_json(const nlohmann::ordered_json& doc) {
   return shaping::ImpulseSequence(std::move(imps));
 }
 
-namespace {
-double parse_number(std::string_view s, std::string_view item) {
-  while (!s.empty() && s.front() == ' ') s.remove_prefix(1);
-  while (!s.empty() && s.back() == ' ') s.remove_suffix(1);
-  double v = 0.0;
-  const auto res = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (s.empty() || res.ec != std::errc() || res.ptr != s.data() + s.size())
-    fail_input("io::parse_impulse_list",
-               "impulse '" + std::string(item) + "' must be time_s:amplitude with numbers");
-  return v;
-}
-}  // namespace
-
 shaping::ImpulseSequence parse_impulse_list(std::string_view text) {
   std::vector<shaping::Impulse> imps;
   std::size_t pos = 0;
@@ -87,7 +73,8 @@ shaping::ImpulseSequence parse_impulse_list(std::string_view text) {
       fail_input("io::parse_impulse_list",
                  "impulse '" + std::string(item) + "' must be time_s:amplitude");
     imps.push_back(
-        {parse_number(item.substr(0, colon), item), parse_number(item.substr(colon + 1), item)});
+        {parse_number("io::parse_impulse_list", "impulse time_s", item.substr(0, colon)),
+         parse_number("io::parse_impulse_list", "impulse amplitude", item.substr(colon + 1))});
     if (comma == std::string_view::npos) break;
     pos = comma + 1;
   }

@@ -289,4 +289,8 @@ TEST(Cli, LowPassInSeriesAndHighModeCurve) {
   EXPECT_THAT(slurp(svg), HasSubstr("low-pass"));
   EXPECT_EQ(quell("shaper design negei --freq 1 --lowpass 1:12:13").code, 2);  // no rate
   EXPECT_EQ(quell("shaper design negei --freq 1 --lowpass 12:1:13 --lowpass-rate 100").code, 2);
+  const CliRun junk = quell("shaper design negei --freq 1 --lowpass 1x:12:13 --lowpass-rate 100");
+  EXPECT_EQ(junk.code, 2);
+  EXPECT_THAT(junk.err, HasSubstr("--lowpass PASS_HZ = '1x' is not a number"));
+  EXPECT_EQ(quell("shaper design negei --freq 1 --lowpass 1:12:13.5 --lowpass-rate 100").code, 2);
 }

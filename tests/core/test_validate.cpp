@@ -42,3 +42,16 @@ TEST(Validate, NumbersRoundTrip) {
 }
 
 }  // namespace
+
+TEST(Validate, ParseNumberTakesWholeTokensOnly) {
+  EXPECT_DOUBLE_EQ(quell::parse_number("f", "x", " 2.5 "), 2.5);
+  EXPECT_DOUBLE_EQ(quell::parse_number("f", "x", "-1e-3"), -1e-3);
+  for (const char* bad : {"", "1x", "x1", "1 2", "1,5"}) {
+    try {
+      (void)quell::parse_number("f", "x", bad);
+      ADD_FAILURE() << bad;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_EQ(std::string(e.what()), std::string("f: x = '") + bad + "' is not a number");
+    }
+  }
+}

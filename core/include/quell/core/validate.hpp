@@ -15,6 +15,11 @@ namespace quell {
 /// Formats a double with the shortest representation that round-trips.
 std::string format_number(double value);
 
+/// Parses a whole token (surrounding spaces allowed) as a number; throws
+/// std::invalid_argument "<where>: <name> = '<text>' is not a number" otherwise. Does not check
+/// finiteness (use require_* for the rule).
+double parse_number(std::string_view where, std::string_view name, std::string_view text);
+
 /// Throws std::invalid_argument("<where>: <what>").
 [[noreturn]] void fail_input(std::string_view where, std::string_view what);
 
