@@ -1,4 +1,4 @@
 # End-to-end tests of the `quell` command line: they run the built binary.
-quell_add_test(test_cli SOURCES test_cli.cpp LIBS nlohmann_json::nlohmann_json)
+quell_add_test(test_cli SOURCES test_cli.cpp LIBS nlohmann_json::nlohmann_json quell_test_support)
 target_compile_definitions(test_cli PRIVATE QUELL_BINARY="$<TARGET_FILE:quell>")
 add_dependencies(test_cli quell)

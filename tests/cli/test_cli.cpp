@@ -1,7 +1,5 @@
 // Runs the quell binary and checks its JSON output, files and exit codes end to end.
 
-#include <sys/wait.h>
-
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -13,52 +11,14 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "quell_test/cli.hpp"
+
 using ::testing::HasSubstr;
 using json = nlohmann::json;
-
-namespace {
-
-struct CliRun {
-  int code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::filesystem::path temp_dir() {
-  static const std::filesystem::path dir = [] {
-    std::random_device rd;
-    auto d = std::filesystem::temp_directory_path() / ("quell-cli-test-" + std::to_string(rd()));
-    std::filesystem::create_directories(d);
-    return d;
-  }();
-  return dir;
-}
-
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
-// Runs `quell <args>` through the shell (args are trusted test strings).
-CliRun quell(const std::string& args, const std::string& stdin_from = "") {
-  static int counter = 0;
-  const auto err_file = temp_dir() / ("stderr-" + std::to_string(counter++));
-  std::string cmd =
-      std::string("'") + QUELL_BINARY + "' " + args + " 2>'" + err_file.string() + "'";
-  if (!stdin_from.empty()) cmd = stdin_from + " | " + cmd;
-  CliRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (p == nullptr) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.err = slurp(err_file);
-  return r;
-}
-
-}  // namespace
+using quell_test::CliRun;
+using quell_test::quell;
+using quell_test::slurp;
+using quell_test::temp_dir;
 
 TEST(Cli, ShaperDesignJsonContract) {
   const CliRun r = quell("shaper design zvd --freq 2 --zeta 0.05 --json");
