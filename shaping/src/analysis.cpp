@@ -106,6 +106,54 @@ std::vector<SensitivityPoint> sensitivity_curve(const ImpulseSequence& seq, doub
   return out;
 }
 
+BandPeak band_peak(const ImpulseSequence& seq, double zeta, double f_lo_hz, double f_hi_hz,
+                   std::size_t scan_points) {
+  constexpr const char* kWhere = "shaping::band_peak";
+  require_count_at_least(kWhere, "scan_points", scan_points, 3);
+  const std::vector<SensitivityPoint> scan =
+      sensitivity_curve(seq, zeta, f_lo_hz, f_hi_hz, scan_points);
+  const double g = std::abs(seq.gain());
+  const auto at = [&](double f) { return unnormalised_residual(seq, rad_per_s(f), zeta) / g; };
+  BandPeak out;
+  out.residual = -1.0;
+  const std::size_t last = scan.size() - 1;
+  for (std::size_t k = 0; k <= last; ++k) {
+    const double left = k == 0 ? -1.0 : scan[k - 1].residual;
+    const double right = k == last ? -1.0 : scan[k + 1].residual;
+    if (!(scan[k].residual >= left && scan[k].residual >= right)) continue;
+    // Golden-section search on the bracket around the sampled maximum.
+    double a = scan[k == 0 ? 0 : k - 1].frequency_hz,
+           b = scan[k == last ? last : k + 1].frequency_hz;
+    constexpr double kGolden = 0.6180339887498949;
+    double c = b - kGolden * (b - a), d = a + kGolden * (b - a);
+    double fc = at(c), fd = at(d);
+    while (b - a > 1e-12 * b) {
+      if (fc >= fd) {
+        b = d;
+        d = c;
+        fd = fc;
+        c = b - kGolden * (b - a);
+        fc = at(c);
+      } else {
+        a = c;
+        c = d;
+        fc = fd;
+        d = a + kGolden * (b - a);
+        fd = at(d);
+      }
+    }
+    SensitivityPoint best = scan[k];
+    const double mid = 0.5 * (a + b), fm = at(mid);
+    if (fm > best.residual) best = {mid, fm};
+    out.maxima.push_back(best);
+    if (best.residual > out.residual) {
+      out.residual = best.residual;
+      out.frequency_hz = best.frequency_hz;
+    }
+  }
+  return out;
+}
+
 Expected<InsensitivityBand> insensitivity(const ImpulseSequence& seq, double frequency_hz,
                                           double zeta, double level) {
   constexpr const char* kWhere = "shaping::insensitivity";

@@ -27,7 +27,8 @@ struct Layout {
     std::size_t e = free_amps ? 1 : 0;
     e += p->at_model == ModelCondition::kZero
              ? 2 * (1 + static_cast<std::size_t>(p->model_derivatives))
-             : 2;
+         : p->at_model == ModelCondition::kHump ? 2
+                                                : 0;
     for (const ExtraModeZero& m : p->extra_modes)
       e += 2 * (1 + static_cast<std::size_t>(m.derivatives));
     return e + 2 * p->free_zeros + 2 * p->free_humps;
@@ -106,7 +107,7 @@ Eigen::VectorXd residuals(const Eigen::VectorXd& z, const Layout& L, double zeta
   };
   if (p.at_model == ModelCondition::kZero) {
     zero_with_derivatives(1.0, zeta, p.model_derivatives);
-  } else {
+  } else if (p.at_model == ModelCondition::kHump) {
     hump_at(1.0);
   }
   for (const ExtraModeZero& m : p.extra_modes)
@@ -227,7 +228,7 @@ Eigen::MatrixXd jacobian(const Eigen::VectorXd& z, const Layout& L, double zeta)
   }
   if (p.at_model == ModelCondition::kZero) {
     zero_with_derivatives(1.0, zeta, p.model_derivatives);
-  } else {
+  } else if (p.at_model == ModelCondition::kHump) {
     hump_at(1.0, -1);
   }
   for (const ExtraModeZero& mode : p.extra_modes)
@@ -383,6 +384,47 @@ Expected<SquareSolution> continue_along(const Homotopy& path, double frequency_h
   sol.max_equation_error = err;
   sol.state = unpack(layout_of(p), z, w_m);
   return sol;
+}
+
+std::size_t unknown_count(const SquareProblem& problem) {
+  return layout_of(problem).unknowns();
+}
+
+std::size_t equation_count(const SquareProblem& problem) {
+  return layout_of(problem).equations();
+}
+
+std::vector<double> pack_state(const SquareProblem& problem, const SquareState& state,
+                               double frequency_hz) {
+  const Layout L = layout_of(problem);
+  if (state.impulses.size() != L.n || state.zero_ratios.size() != problem.free_zeros ||
+      state.hump_ratios.size() != problem.free_humps)
+    fail_input("shaping::pack_state", "state does not match the problem's unknowns");
+  const Eigen::VectorXd z = pack(L, state, rad_per_s(frequency_hz));
+  return {z.data(), z.data() + z.size()};
+}
+
+SquareState unpack_state(const SquareProblem& problem, const std::vector<double>& unknowns,
+                         double frequency_hz) {
+  const Layout L = layout_of(problem);
+  if (unknowns.size() != L.unknowns())
+    fail_input("shaping::unpack_state", "unknowns has " + std::to_string(unknowns.size()) +
+                                            " values; the problem has " +
+                                            std::to_string(L.unknowns()));
+  return unpack(L, Eigen::Map<const Eigen::VectorXd>(unknowns.data(), L.unknowns()),
+                rad_per_s(frequency_hz));
+}
+
+void evaluate_equations(const SquareProblem& problem, double zeta, const double* unknowns,
+                        double* values, double* jacobian_row_major) {
+  const Layout L = layout_of(problem);
+  const auto m = static_cast<Eigen::Index>(L.unknowns());
+  const auto e = static_cast<Eigen::Index>(L.equations());
+  const Eigen::Map<const Eigen::VectorXd> z(unknowns, m);
+  if (values != nullptr) Eigen::Map<Eigen::VectorXd>(values, e) = residuals(z, L, zeta);
+  if (jacobian_row_major != nullptr)
+    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+        jacobian_row_major, e, m) = jacobian(z, L, zeta);
 }
 
 Expected<SquareSolution> continue_in_zeta(const SquareProblem& problem, double frequency_hz,

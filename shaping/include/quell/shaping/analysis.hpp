@@ -46,6 +46,20 @@ struct SensitivityPoint {
 std::vector<SensitivityPoint> sensitivity_curve(const ImpulseSequence& seq, double zeta,
                                                 double f_lo_hz, double f_hi_hz, std::size_t count);
 
+/// The largest residual vibration on a frequency band and where it occurs.
+struct BandPeak {
+  double frequency_hz = 0.0;
+  double residual = 0.0;
+  /// Every local maximum of the residual on the band (edges included when the residual rises
+  /// towards them), refined to 1e-12 relative in frequency: where a shaper's humps are.
+  std::vector<SensitivityPoint> maxima;
+};
+
+/// Largest residual on [f_lo_hz, f_hi_hz] (damping zeta): a scan of `scan_points` evenly
+/// spaced frequencies, each local maximum refined by golden-section search.
+BandPeak band_peak(const ImpulseSequence& seq, double zeta, double f_lo_hz, double f_hi_hz,
+                   std::size_t scan_points = 401);
+
 /// Band of frequencies with residual <= level around the modelling frequency.
 struct InsensitivityBand {
   double level = 0.05;  ///< vibration level, fraction

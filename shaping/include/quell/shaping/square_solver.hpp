@@ -31,6 +31,7 @@ enum class SolverStart { kWarm, kCold };
 enum class ModelCondition {
   kZero,  ///< zero vibration at the modelling frequency (plus model_derivatives derivatives)
   kHump,  ///< vibration V with zero slope at the modelling frequency
+  kNone,  ///< no condition at the modelling frequency (constrained designs: SI, FS, LS)
 };
 
 /// Zero vibration (and `derivatives` zero frequency derivatives of the vibration vector) at a
@@ -94,5 +95,19 @@ Expected<SquareSolution> continue_along(const Homotopy& path, double frequency_h
 Expected<SquareSolution> continue_in_zeta(const SquareProblem& problem, double frequency_hz,
                                           double zeta_from, double zeta_to,
                                           const SquareState& start);
+
+/// The equations of a problem that need not be square: the equality constraints of the
+/// constrained designer (constrained.hpp). `unknowns` are packed as the solver packs them:
+/// free amplitudes, tau_2..tau_n (tau = w_m t), zero ratios, hump ratios.
+std::size_t unknown_count(const SquareProblem& problem);
+std::size_t equation_count(const SquareProblem& problem);
+std::vector<double> pack_state(const SquareProblem& problem, const SquareState& state,
+                               double frequency_hz);
+SquareState unpack_state(const SquareProblem& problem, const std::vector<double>& unknowns,
+                         double frequency_hz);
+/// Equation values (equation_count) and, when jacobian_row_major is not null, the analytic
+/// Jacobian (equation_count x unknown_count, row-major) at the packed unknowns.
+void evaluate_equations(const SquareProblem& problem, double zeta, const double* unknowns,
+                        double* values, double* jacobian_row_major);
 
 }  // namespace quell::shaping

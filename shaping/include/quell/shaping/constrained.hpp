@@ -1,0 +1,72 @@
+#pragma once
+/// The constrained designer: shapers that are not a square system. Unknowns are the packed
+/// unknowns of a SquareProblem (free amplitudes, tau_2..tau_n with tau = w_m t, free zero and
+/// hump ratios); its equations become equality constraints, and to them are added
+///   vibration limits   |V(ratio, zeta)| <= level at given frequency ratios,
+///   peak partial sums  -P <= A_1 + ... + A_j <= P (report Eq. 2, read as a band: the shaped
+///                      command stays within +-P of the unshaped maximum),
+///   positivity         A_i >= 0,
+///   ordered times      tau_i <= tau_{i+1}, tau_2 >= 0,
+/// with an objective: minimum length (tau_n) or least squares of the vibration over sampled
+/// frequencies (with the times held fixed: amplitudes on a time grid).
+///
+/// Solved with NLopt's SLSQP and analytic gradients (the equality Jacobian is the square
+/// solver's), then polished: the active constraints are solved as equations by minimum-norm
+/// Newton steps so they hold to rounding, and the result is checked against every constraint.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "quell/core/expected.hpp"
+#include "quell/shaping/square_solver.hpp"
+
+namespace quell::shaping {
+
+/// |V| <= level for a mode at `ratio` times the modelling frequency with damping `zeta`
+/// (V as in residual_vibration, for a unity-gain sequence).
+struct VibrationLimit {
+  double ratio = 1.0;
+  double zeta = 0.0;
+  double level = 0.05;
+};
+
+/// A vibration limit in physical terms: |V| <= level for a mode at frequency_hz (damping
+/// zeta). The CLI's --limit FREQ_HZ:V (report "7 Hz example": level 0.5 at a high mode).
+struct ModeLimit {
+  double frequency_hz = 1.0;
+  double zeta = 0.0;
+  double level = 0.5;
+};
+
+enum class Objective {
+  kMinLength,     ///< minimise tau_n
+  kLeastSquares,  ///< minimise the mean of V^2 over `samples` (times fixed at the start's)
+};
+
+struct ConstrainedProblem {
+  /// Impulse count and equalities; fixed_amplitudes must be empty (amplitudes are free, with
+  /// unity gain). at_model = kNone for designs with no condition at the modelling frequency.
+  SquareProblem equalities;
+  std::vector<VibrationLimit> limits;
+  std::optional<double> peak;  ///< bound on |partial sums|
+  bool positive = false;       ///< every amplitude >= 0
+  Objective objective = Objective::kMinLength;
+  std::vector<VibrationLimit> samples;  ///< least squares only (level unused)
+};
+
+struct ConstrainedSolution {
+  SquareState state;
+  double objective = 0.0;          ///< tau_n, or the mean of V^2
+  double max_violation = 0.0;      ///< largest equality |residual| or limit excess
+  int evaluations = 0;             ///< objective evaluations by SLSQP
+};
+
+/// Solves from `start` (same unknowns as the problem). Throws std::invalid_argument for a
+/// malformed problem (fixed amplitudes, bad limits, least squares without samples); no
+/// solution when SLSQP fails or the polished point misses a constraint by more than 1e-10.
+Expected<ConstrainedSolution> solve_constrained(const ConstrainedProblem& problem,
+                                                double frequency_hz, double zeta,
+                                                const SquareState& start);
+
+}  // namespace quell::shaping
