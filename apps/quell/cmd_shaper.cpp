@@ -32,7 +32,30 @@ struct DesignArgs {
   std::optional<std::string> svg;
   double svg_max_hz = 0.0;
   bool json = false;
+  double insensitivity = 0.4;
+  std::optional<std::string> band;  // "LO_HZ:HI_HZ"
+  std::size_t samples = 0;
+  std::size_t grid = 5;
+  double duration_s = 0.0;
+  std::vector<std::string> limits;  // "FREQ_HZ:V[:ZETA]"
 };
+
+// Splits "a:b[:c...]" into numbers, naming the option in errors.
+std::vector<double> parse_fields(const char* where, const std::string& option,
+                                 const std::string& text, std::size_t min_fields,
+                                 std::size_t max_fields, const std::string& form) {
+  std::vector<double> out;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t colon = text.find(':', start);
+    out.push_back(parse_number(where, option, text.substr(start, colon - start)));
+    if (colon == std::string::npos) break;
+    start = colon + 1;
+  }
+  if (out.size() < min_fields || out.size() > max_fields)
+    fail_input(where, option + " = '" + text + "' must be " + form);
+  return out;
+}
 
 // Parses "PASS_HZ:STOP_HZ:TAPS".
 shaping::LowPass parse_lowpass(const std::string& text, std::optional<double> rate) {
@@ -65,15 +88,40 @@ struct AnalyzeArgs {
 };
 
 void run_design(const DesignArgs& a) {
+  constexpr const char* kWhere = "quell shaper design";
   const shaping::Family family = shaping::parse_family(a.family);
   const shaping::MultiMode multi = shaping::parse_multi_mode(a.multi);
-  std::vector<shaping::Mode> modes;
-  for (const auto& [f, z] : a.mode.modes()) modes.push_back({f, z});
+  const bool band_family = family == shaping::Family::kFs || family == shaping::Family::kLs;
   shaping::ShaperSpec spec;
+  if (a.band) {
+    if (!band_family) fail_input(kWhere, "--band applies to the families fs and ls");
+    const auto b = parse_fields(kWhere, "--band", *a.band, 2, 2, "LO_HZ:HI_HZ");
+    spec.band_low_hz = b[0];
+    spec.band_high_hz = b[1];
+  } else if (band_family) {
+    fail_input(kWhere, "family " + a.family + " needs --band LO_HZ:HI_HZ");
+  }
+  std::vector<shaping::Mode> modes;
+  if (band_family && a.mode.freq_hz.empty() && a.mode.damped_freq_hz.empty()) {
+    // The band's centre is the modelling frequency; --zeta applies over the band.
+    if (a.mode.zeta.size() > 1) fail_input(kWhere, "fs and ls take one --zeta");
+    modes.push_back(
+        {0.5 * (spec.band_low_hz + spec.band_high_hz), a.mode.zeta.empty() ? 0.0 : a.mode.zeta[0]});
+  } else {
+    for (const auto& [f, z] : a.mode.modes()) modes.push_back({f, z});
+  }
   spec.mode = modes.front();
   spec.vtol = a.vtol;
   spec.peak = a.peak;
   spec.humps = a.humps;
+  spec.insensitivity = a.insensitivity;
+  spec.samples = a.samples;
+  spec.grid_impulses = a.grid;
+  spec.duration_s = a.duration_s;
+  for (const std::string& l : a.limits) {
+    const auto v = parse_fields(kWhere, "--limit", l, 2, 3, "FREQ_HZ:V or FREQ_HZ:V:ZETA");
+    spec.limits.push_back({v[0], v.size() == 3 ? v[2] : 0.0, v[1]});
+  }
   const shaping::Shaper s = value_or_fail(shaping::design(family, modes, multi, spec));
   nlohmann::ordered_json doc = io::shaper_to_json(s);
   std::optional<shaping::LowPass> lp;
@@ -263,8 +311,10 @@ void add_shaper_commands(CLI::App& app) {
       ->add_option(
           "family", d->family,
           "zv, zvd, zvdd, zvddd, mzv (positive, closed form); ei, ei2, ei3 (extra-insensitive; "
-          "ei --humps Q for any Q); negzv, negzvd, negei (negative, --peak P); umzv (unity "
-          "magnitude [1, -1, 1])")
+          "ei --humps Q for any Q); negzv, negzvd, negei (negative, --peak P, --limit); umzv "
+          "(unity magnitude [1, -1, 1]); si (specified insensitivity, --insensitivity I); fs "
+          "(frequency sampled, --band, --samples); ls (least squares, --band, --grid, "
+          "--duration)")
       ->required();
   d->mode.add_to(*design);
   design->add_option("--vtol", d->vtol, "vibration limit of the EI families (fraction, 0 < V < 1)")
@@ -275,6 +325,23 @@ void add_shaper_commands(CLI::App& app) {
           "peak partial sum P of the negative families (report Eq. 2; negzv needs P >= 0.5)")
       ->capture_default_str();
   design->add_option("--humps", d->humps, "number of humps Q of the ei family (1..12)");
+  design
+      ->add_option("--insensitivity", d->insensitivity,
+                   "si: band width I / f around the mode on which V <= --vtol (0 < I <= 1.5)")
+      ->capture_default_str();
+  design->add_option("--band", d->band,
+                     "fs, ls: the band LO_HZ:HI_HZ (the centre is the modelling frequency; --freq "
+                     "is then optional)");
+  design->add_option("--samples", d->samples,
+                     "fs, ls: sample frequencies over the band (default 9 for fs, 41 for ls)");
+  design->add_option("--grid", d->grid, "ls: impulses on an even time grid (>= 2)")
+      ->capture_default_str();
+  design->add_option("--duration", d->duration_s,
+                     "ls: length of the time grid, s (default one period of the band centre)");
+  design->add_option("--limit", d->limits,
+                     "negzv, negzvd, negei: vibration limit FREQ_HZ:V[:ZETA] at another mode "
+                     "(repeatable; report's 7 Hz example: --limit 7:0.5); amplitudes are then "
+                     "solved too");
   design
       ->add_option(
           "--multi", d->multi,

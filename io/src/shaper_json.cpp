@@ -30,6 +30,26 @@ nlohmann::ordered_json shaper_to_json(const shaping::Shaper& shaper) {
   if (shaping::uses_vtol(shaper.family)) doc["vtol"] = shaper.spec.vtol;
   if (shaping::uses_peak(shaper.family)) doc["peak"] = shaper.spec.peak;
   if (shaper.spec.humps) doc["humps"] = *shaper.spec.humps;
+  using shaping::Family;
+  if (shaper.family == Family::kSi) {
+    doc["insensitivity"] = shaper.spec.insensitivity;
+    doc["band_hz"] = {(1 - shaper.spec.insensitivity / 2) * shaper.spec.mode.frequency_hz,
+                      (1 + shaper.spec.insensitivity / 2) * shaper.spec.mode.frequency_hz};
+  }
+  if (shaper.family == Family::kFs || shaper.family == Family::kLs) {
+    doc["band_hz"] = {shaper.spec.band_low_hz, shaper.spec.band_high_hz};
+    doc["samples"] = shaper.spec.samples;
+  }
+  if (shaper.family == Family::kLs) {
+    doc["grid_impulses"] = shaper.spec.grid_impulses;
+    doc["grid_duration_s"] = shaper.spec.duration_s;
+  }
+  if (!shaper.spec.limits.empty()) {
+    nlohmann::ordered_json limits = nlohmann::ordered_json::array();
+    for (const auto& l : shaper.spec.limits)
+      limits.push_back({{"frequency_hz", l.frequency_hz}, {"zeta", l.zeta}, {"level", l.level}});
+    doc["limits"] = limits;
+  }
   nlohmann::ordered_json checks = nlohmann::ordered_json::array();
   for (const auto& c : shaper.checks)
     checks.push_back(

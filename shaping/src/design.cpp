@@ -6,6 +6,7 @@
 
 #include "quell/core/validate.hpp"
 #include "quell/shaping/analysis.hpp"
+#include "quell/shaping/band.hpp"
 #include "quell/shaping/closed_form.hpp"
 #include "quell/shaping/hump_ei.hpp"
 #include "quell/shaping/multi_mode.hpp"
@@ -18,7 +19,7 @@ struct Named {
   Family family;
   std::string_view name;
 };
-constexpr std::array<Named, 12> kNames{{{Family::kZv, "zv"},
+constexpr std::array<Named, 15> kNames{{{Family::kZv, "zv"},
                                         {Family::kZvd, "zvd"},
                                         {Family::kZvdd, "zvdd"},
                                         {Family::kZvddd, "zvddd"},
@@ -29,12 +30,25 @@ constexpr std::array<Named, 12> kNames{{{Family::kZv, "zv"},
                                         {Family::kNegZv, "negzv"},
                                         {Family::kNegZvd, "negzvd"},
                                         {Family::kNegEi, "negei"},
-                                        {Family::kUmZv, "umzv"}}};
+                                        {Family::kUmZv, "umzv"},
+                                        {Family::kSi, "si"},
+                                        {Family::kFs, "fs"},
+                                        {Family::kLs, "ls"}}};
 
 void add(std::vector<ConstraintCheck>& out, std::string name, double value, double target,
          bool limit = false) {
   const double r = limit ? std::max(0.0, value - target) : std::abs(value - target);
   out.push_back({std::move(name), value, target, r});
+}
+
+// The fs sample frequencies (Hz), as solve_fs spaces them.
+std::vector<double> band_samples(const ShaperSpec& spec) {
+  const std::size_t k = spec.samples;
+  std::vector<double> out;
+  for (std::size_t i = 0; i < k; ++i)
+    out.push_back(spec.band_low_hz + (spec.band_high_hz - spec.band_low_hz) *
+                                         static_cast<double>(i) / static_cast<double>(k - 1));
+  return out;
 }
 
 std::vector<ConstraintCheck> checks_for(const Shaper& s, int humps) {
@@ -74,12 +88,40 @@ std::vector<ConstraintCheck> checks_for(const Shaper& s, int humps) {
       }
       break;
     }
+    case Family::kSi:
+    case Family::kFs:
+    case Family::kLs: {
+      double smallest = 1e300;
+      for (const Impulse& i : q.impulses()) smallest = std::min(smallest, i.amplitude);
+      add(out, "smallest amplitude >= 0", -smallest, 0.0, true);
+      if (s.family == Family::kSi) {
+        const double lo = (1 - s.spec.insensitivity / 2) * f,
+                     hi = (1 + s.spec.insensitivity / 2) * f;
+        add(out, "largest residual on the band <= V", band_peak(q, z, lo, hi).residual, s.spec.vtol,
+            true);
+      } else if (s.family == Family::kFs) {
+        double worst = 0.0;
+        for (const double r : band_samples(s.spec))
+          worst = std::max(worst, residual_vibration(q, r, z));
+        add(out, "largest residual at the samples <= V", worst, s.spec.vtol, true);
+      }
+      break;
+    }
   }
+  for (const ModeLimit& l : s.spec.limits)
+    add(out, "residual at " + format_number(l.frequency_hz) + " Hz <= limit",
+        residual_vibration(q, l.frequency_hz, l.zeta), l.level, true);
   if (uses_peak(s.family) || s.family == Family::kUmZv) {
     double partial = 0, worst = -1e300;
     for (const Impulse& i : q.impulses()) worst = std::max(worst, partial += i.amplitude);
     add(out, "largest partial sum <= P", worst, s.family == Family::kUmZv ? 1.0 : s.spec.peak,
         true);
+    if (s.family != Family::kUmZv) {
+      double lowest = 1e300;
+      partial = 0;
+      for (const Impulse& i : q.impulses()) lowest = std::min(lowest, partial += i.amplitude);
+      add(out, "smallest partial sum >= -P", -lowest, s.spec.peak, true);
+    }
   }
   return out;
 }
@@ -114,7 +156,7 @@ const std::vector<Family>& all_families() {
 
 bool uses_vtol(Family family) {
   return family == Family::kEi || family == Family::kEi2 || family == Family::kEi3 ||
-         family == Family::kNegEi;
+         family == Family::kNegEi || family == Family::kSi || family == Family::kFs;
 }
 
 bool uses_peak(Family family) {
@@ -125,8 +167,27 @@ std::string_view to_string(Method method) {
   return method == Method::kClosedForm ? "closed-form" : "solver";
 }
 
-Expected<Shaper> design(Family family, const ShaperSpec& spec) {
+Expected<Shaper> design(Family family, const ShaperSpec& spec_in) {
   constexpr const char* kWhere = "shaping::design";
+  ShaperSpec spec = spec_in;
+  const bool band = family == Family::kFs || family == Family::kLs;
+  if (band) {
+    require_positive(kWhere, "band_low_hz", spec.band_low_hz, "Hz");
+    require_positive(kWhere, "band_high_hz", spec.band_high_hz, "Hz");
+    if (!(spec.band_high_hz > spec.band_low_hz))
+      fail_input(kWhere, "band_high_hz = " + format_number(spec.band_high_hz) +
+                             " Hz must be > band_low_hz = " + format_number(spec.band_low_hz) +
+                             " Hz");
+    spec.mode.frequency_hz = 0.5 * (spec.band_low_hz + spec.band_high_hz);
+    if (spec.samples == 1) fail_input(kWhere, "samples = 1 must be >= 2 (or 0 for the default)");
+    // Defaults resolved here, so the returned spec says what was designed.
+    if (spec.samples == 0) spec.samples = family == Family::kFs ? 9 : 41;
+    if (family == Family::kLs && spec.duration_s == 0.0)
+      spec.duration_s = 1.0 / spec.mode.frequency_hz;
+  }
+  if (!spec.limits.empty() && !uses_peak(family))
+    fail_input(kWhere, "limits apply to the negative families (negzv, negzvd, negei), not " +
+                           std::string(to_string(family)));
   const double f = spec.mode.frequency_hz;
   const double z = spec.mode.zeta;
   require_positive(kWhere, "frequency_hz", f, "Hz");
@@ -193,11 +254,27 @@ Expected<Shaper> design(Family family, const ShaperSpec& spec) {
                                                             : NegativeKind::kEi;
       if (kind == NegativeKind::kZv && spec.peak < 0.5)
         fail_input(kWhere, "peak = " + format_number(spec.peak) + " must be >= 0.5 for negzv");
-      if (kind == NegativeKind::kZv && z == 0.0) {
+      if (kind == NegativeKind::kZv && z == 0.0 && spec.limits.empty()) {
         out.sequence = negative_zv_undamped(f, spec.peak);
         break;
       }
-      auto solved = solve_negative(kind, f, z, spec.peak, spec.vtol);
+      auto solved = spec.limits.empty()
+                        ? solve_negative(kind, f, z, spec.peak, spec.vtol)
+                        : solve_negative_limited(kind, f, z, spec.peak, spec.vtol, spec.limits);
+      if (!solved)
+        return no_solution(std::string(to_string(family)) + ": " + solved.error().reason);
+      out.sequence = solved->sequence;
+      out.method = Method::kSolved;
+      break;
+    }
+    case Family::kSi:
+    case Family::kFs:
+    case Family::kLs: {
+      auto solved = family == Family::kSi ? solve_si(f, z, spec.vtol, spec.insensitivity)
+                    : family == Family::kFs
+                        ? solve_fs(spec.band_low_hz, spec.band_high_hz, z, spec.vtol, spec.samples)
+                        : solve_ls(spec.band_low_hz, spec.band_high_hz, z, spec.grid_impulses,
+                                   spec.duration_s, spec.samples);
       if (!solved)
         return no_solution(std::string(to_string(family)) + ": " + solved.error().reason);
       out.sequence = solved->sequence;
@@ -236,6 +313,9 @@ Expected<Shaper> design(Family family, const std::vector<Mode>& modes, MultiMode
                      "Hz");
     require_damping(kWhere, "modes[" + std::to_string(i) + "].zeta", modes[i].zeta);
   }
+  if ((family == Family::kFs || family == Family::kLs) && modes.size() > 1)
+    fail_input(kWhere, std::string(to_string(family)) +
+                           " designs for a band, not for modes; give one mode (or none)");
   ShaperSpec first = spec;
   first.mode = modes.front();
   if (modes.size() == 1) return design(family, first);

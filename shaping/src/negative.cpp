@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include "quell/core/units.hpp"
@@ -235,6 +236,68 @@ Expected<NegativeSolution> solve_negative(NegativeKind kind, double frequency_hz
   auto solved = continue_along(path, frequency_hz, guess);
   if (!solved) return no_solution("continuation in P and V: " + solved.error().reason);
   return finish(path.problem(1.0), *solved, frequency_hz, zeta, peak, true);
+}
+
+Expected<NegativeSolution> solve_negative_limited(NegativeKind kind, double frequency_hz,
+                                                  double zeta, double peak, double vtol,
+                                                  const std::vector<ModeLimit>& limits) {
+  constexpr const char* kWhere = "shaping::solve_negative_limited";
+  for (std::size_t i = 0; i < limits.size(); ++i) {
+    const std::string at = "limits[" + std::to_string(i) + "]";
+    require_positive(kWhere, at + ".frequency_hz", limits[i].frequency_hz, "Hz");
+    require_damping(kWhere, at + ".zeta", limits[i].zeta);
+    require_positive(kWhere, at + ".level", limits[i].level);
+    if (std::abs(limits[i].frequency_hz / frequency_hz - 1.0) < 1e-6)
+      fail_input(kWhere, at + ".frequency_hz = " + format_number(limits[i].frequency_hz) +
+                             " Hz is the modelling frequency; a limit belongs to another mode");
+  }
+  auto free = solve_negative(kind, frequency_hz, zeta, peak, vtol);
+  if (!free) return free;
+  bool met = true;
+  for (const ModeLimit& l : limits)
+    met = met && residual_vibration(free->sequence, l.frequency_hz, l.zeta) <= l.level;
+  if (met) return free;
+
+  ConstrainedProblem c;
+  SquareProblem& p = c.equalities;
+  p.impulses = free->sequence.size();
+  p.at_model = kind == NegativeKind::kEi ? ModelCondition::kHump : ModelCondition::kZero;
+  p.model_derivatives = kind == NegativeKind::kZvd ? 1 : 0;
+  p.vtol = vtol;
+  p.free_zeros = kind == NegativeKind::kEi ? 2 : 0;
+  for (const ModeLimit& l : limits)
+    c.limits.push_back({l.frequency_hz / frequency_hz, l.zeta, l.level});
+  c.peak = peak;
+  // The problem is not convex: from the unlimited shaper SLSQP can stop in a longer local
+  // optimum (negei P = 1, 7 Hz limit: +8.6% instead of the report's +6%). Starts with the
+  // interior amplitudes scaled down lead into the other basins; the shortest verified wins.
+  std::optional<ConstrainedSolution> best;
+  std::string reason = "no start converged";
+  const std::size_t n = free->sequence.size();
+  for (std::size_t from = 1; from <= 2; ++from)
+    for (const double k : {1.0, 0.97, 0.94, 0.91, 0.88, 0.85, 0.8}) {
+      if (from + 1 >= n && k != 1.0) continue;  // nothing to scale
+      SquareState start;
+      start.impulses = free->sequence.impulses();
+      start.zero_ratios = free->zero_ratios;
+      for (std::size_t i = from; i + 1 < n; ++i) start.impulses[i].amplitude *= k;
+      auto one = solve_constrained(c, frequency_hz, zeta, start);
+      if (!one) {
+        reason = one.error().reason;
+      } else if (!best || one->objective < best->objective) {
+        best = std::move(*one);
+      }
+    }
+  if (!best) return no_solution("with the vibration limits: " + reason);
+  const Expected<ConstrainedSolution> sol = std::move(*best);
+  const SquareSolution as_square{sol->state, sol->max_violation, 0};
+  auto out = finish(p, as_square, frequency_hz, zeta, peak, true);
+  if (!out) return no_solution("with the vibration limits: " + out.error().reason);
+  for (const ModeLimit& l : limits)
+    if (residual_vibration(out->sequence, l.frequency_hz, l.zeta) > l.level + 1e-9)
+      return no_solution("with the vibration limits: the limit at " +
+                         format_number(l.frequency_hz) + " Hz is missed");
+  return out;
 }
 
 Expected<NegativeSolution> solve_umzv(double frequency_hz, double zeta) {

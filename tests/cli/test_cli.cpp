@@ -254,3 +254,56 @@ TEST(Cli, LowPassInSeriesAndHighModeCurve) {
   EXPECT_THAT(junk.err, HasSubstr("--lowpass PASS_HZ = '1x' is not a number"));
   EXPECT_EQ(quell("shaper design negei --freq 1 --lowpass 1:12:13.5 --lowpass-rate 100").code, 2);
 }
+
+TEST(Cli, BandAndLimitedDesignsEndToEnd) {
+  const CliRun si = quell("shaper design si --freq 2 --zeta 0.05 --insensitivity 0.3 --json");
+  ASSERT_EQ(si.code, 0) << si.err;
+  const json s = json::parse(si.out);
+  EXPECT_EQ(s["family"], "si");
+  EXPECT_EQ(s["method"], "solver");
+  EXPECT_DOUBLE_EQ(s["insensitivity"].get<double>(), 0.3);
+  EXPECT_NEAR(s["band_hz"][0].get<double>(), 1.7, 1e-12);
+  EXPECT_NEAR(s["band_hz"][1].get<double>(), 2.3, 1e-12);
+  for (const auto& c : s["constraints"]) EXPECT_LE(c["residual"].get<double>(), 1e-9) << c["name"];
+
+  const CliRun lim = quell("shaper design negei --freq 1 --limit 7:0.5 --json");
+  ASSERT_EQ(lim.code, 0) << lim.err;
+  const json l = json::parse(lim.out);
+  ASSERT_EQ(l["impulses"].size(), 5u);
+  EXPECT_NEAR(l["impulses"][2]["amplitude"].get<double>(), 1.82, 0.006);
+  EXPECT_DOUBLE_EQ(l["limits"][0]["frequency_hz"].get<double>(), 7.0);
+  EXPECT_DOUBLE_EQ(l["limits"][0]["level"].get<double>(), 0.5);
+
+  const CliRun fs = quell("shaper design fs --band 1.6:2.4 --samples 7 --json");
+  ASSERT_EQ(fs.code, 0) << fs.err;
+  const json f = json::parse(fs.out);
+  EXPECT_DOUBLE_EQ(f["modes"][0]["frequency_hz"].get<double>(), 2.0);
+  EXPECT_EQ(f["samples"], 7);
+
+  const CliRun ls = quell("shaper design ls --band 1.6:2.4 --grid 6 --duration 0.6 --json");
+  ASSERT_EQ(ls.code, 0) << ls.err;
+  const json q = json::parse(ls.out);
+  EXPECT_LE(q["impulses"].size(), 6u);
+  EXPECT_DOUBLE_EQ(q["grid_duration_s"].get<double>(), 0.6);
+}
+
+TEST(Cli, BandAndLimitOptionsAreValidated) {
+  const CliRun no_band = quell("shaper design fs --freq 2");
+  EXPECT_EQ(no_band.code, 2);
+  EXPECT_THAT(no_band.err, HasSubstr("--band"));
+  const CliRun stray_band = quell("shaper design zv --freq 2 --band 1:3");
+  EXPECT_EQ(stray_band.code, 2);
+  EXPECT_THAT(stray_band.err, HasSubstr("--band applies"));
+  const CliRun bad_band = quell("shaper design ls --band 3:x");
+  EXPECT_EQ(bad_band.code, 2);
+  EXPECT_THAT(bad_band.err, HasSubstr("--band"));
+  const CliRun stray_limit = quell("shaper design zvd --freq 1 --limit 7:0.5");
+  EXPECT_EQ(stray_limit.code, 2);
+  EXPECT_THAT(stray_limit.err, HasSubstr("limits apply to the negative families"));
+  const CliRun short_limit = quell("shaper design negzv --freq 1 --limit 7");
+  EXPECT_EQ(short_limit.code, 2);
+  EXPECT_THAT(short_limit.err, HasSubstr("FREQ_HZ:V"));
+  const CliRun wide = quell("shaper design si --freq 1 --insensitivity 2");
+  EXPECT_EQ(wide.code, 2);
+  EXPECT_THAT(wide.err, HasSubstr("insensitivity"));
+}

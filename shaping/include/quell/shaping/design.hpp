@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "quell/core/expected.hpp"
+#include "quell/shaping/constrained.hpp"
 #include "quell/shaping/impulse_sequence.hpp"
 
 namespace quell::shaping {
@@ -24,15 +25,19 @@ enum class Family {
   kNegZvd,
   kNegEi,  // negative, peak partial sum spec.peak
   kUmZv,   // unity magnitude [1, -1, 1]
+  kSi,     // specified insensitivity: V <= vtol on a band of width spec.insensitivity
+  kFs,     // frequency sampled: V <= vtol at spec.samples frequencies of the band
+  kLs,     // least squares of V over the band, amplitudes on a time grid
 };
 
-/// Lower-case name as used by the CLI ("zv", ..., "ei3", "negzv", "negzvd", "negei", "umzv").
+/// Lower-case name as used by the CLI ("zv", ..., "ei3", "negzv", "negzvd", "negei", "umzv",
+/// "si", "fs", "ls").
 std::string_view to_string(Family family);
 /// Parses a family name; throws std::invalid_argument naming the value and the allowed names.
 Family parse_family(std::string_view name);
 /// All families, in a fixed order.
 const std::vector<Family>& all_families();
-/// Whether the family takes a vibration limit (the EI families).
+/// Whether the family takes a vibration limit (the EI families, si, fs).
 bool uses_vtol(Family family);
 /// Whether the family takes a peak partial sum (the negative families).
 bool uses_peak(Family family);
@@ -59,6 +64,21 @@ struct ShaperSpec {
   double peak = 1.0;
   /// Number of humps Q for kEi (1 when empty); kEi2 / kEi3 accept only 2 / 3.
   std::optional<int> humps;
+  /// kSi: the band [(1 - I/2) f, (1 + I/2) f] on which V <= vtol, I in (0, 1.5].
+  double insensitivity = 0.4;
+  /// kFs, kLs: the band in Hz (low < high, both > 0); spec.mode.zeta applies over it and
+  /// spec.mode.frequency_hz is ignored (the band's centre is the modelling frequency).
+  double band_low_hz = 0.0;
+  double band_high_hz = 0.0;
+  /// kFs, kLs: sample frequencies over the band (0: 9 for fs, 41 for ls; the returned
+  /// Shaper's spec holds the value used, as it holds duration_s).
+  std::size_t samples = 0;
+  /// kLs: impulses on an even time grid over duration_s (0: one period of the band centre).
+  std::size_t grid_impulses = 5;
+  double duration_s = 0.0;
+  /// Negative families: vibration limits at further modes (report's 7 Hz example); the
+  /// amplitudes are then solved too and no longer [P, -2P, ...].
+  std::vector<ModeLimit> limits;
 };
 
 /// One constraint the shaper promises, re-evaluated on the returned sequence.
@@ -79,8 +99,9 @@ struct Shaper {
 };
 
 /// Designs a shaper. Throws std::invalid_argument for bad input (frequency_hz finite and
-/// > 0, 0 <= zeta < 1, 0 < vtol < 1, peak finite and > 0 (>= 0.5 for negzv), humps in
-/// [1, 12]); returns no solution when a solver-designed family has no verified solution.
+/// > 0, 0 <= zeta < 1, 0 < vtol < 1 (<= 0.25 for si), peak finite and > 0 (>= 0.5 for
+/// negzv), humps in [1, 12], the band options of si / fs / ls, limits only with the negative
+/// families); returns no solution when a solver-designed family has no verified solution.
 /// Every returned shaper carries its constraint checks, all with residual <= 1e-9.
 Expected<Shaper> design(Family family, const ShaperSpec& spec);
 

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "quell/core/expected.hpp"
+#include "quell/shaping/constrained.hpp"
 #include "quell/shaping/impulse_sequence.hpp"
 #include "quell/shaping/square_solver.hpp"
 
@@ -50,6 +51,28 @@ struct NegativeSolution {
 Expected<NegativeSolution> solve_negative(NegativeKind kind, double frequency_hz, double zeta,
                                           double peak, double vtol = 0.05,
                                           SolverStart start = SolverStart::kWarm);
+
+/// A negative shaper with vibration limits at further modes (report "high-mode protection",
+/// option 2): the family's constraints at the mode with the amplitudes free, partial sums in
+/// [-P, P], |V| <= level at each limit, minimum length (constrained.hpp, started from the
+/// unlimited shaper). When the unlimited shaper already meets every limit it is the answer.
+/// Throws std::invalid_argument for bad input (a limit frequency not > 0, level not > 0 (levels
+/// above 1 allow more than the unshaped vibration), a limit at the modelling frequency); no
+/// solution when the solver finds no verified shaper.
+Expected<NegativeSolution> solve_negative_limited(NegativeKind kind, double frequency_hz,
+                                                  double zeta, double peak, double vtol,
+                                                  const std::vector<ModeLimit>& limits);
+
+/// A negative shaper with vibration limits at further modes (report "high-mode protection",
+/// option 2): the family's constraints at the mode with the amplitudes free, partial sums in
+/// [-P, P], |V| <= level at each limit, minimum length (constrained.hpp, started from the
+/// unlimited shaper). When the unlimited shaper already meets every limit it is the answer.
+/// Throws std::invalid_argument for bad input (a limit frequency not > 0, level not > 0 (levels
+/// above 1 allow more than the unshaped vibration), a limit at the modelling frequency); no
+/// solution when the solver finds no verified shaper.
+Expected<NegativeSolution> solve_negative_limited(NegativeKind kind, double frequency_hz,
+                                                  double zeta, double peak, double vtol,
+                                                  const std::vector<ModeLimit>& limits);
 
 /// Unity-magnitude ZV: amplitudes [1, -1, 1], zero vibration at the mode (undamped: 0, T/6, T/3).
 Expected<NegativeSolution> solve_umzv(double frequency_hz, double zeta);

@@ -1,0 +1,57 @@
+#pragma once
+/// Band shapers: designs that ask for low vibration over a band of frequencies rather than
+/// features at one frequency. All are solved by the constrained designer (constrained.hpp).
+///
+/// SI (specified insensitivity, report "Specified Insensitivity Shapers", Eqs. 31-36): the
+/// minimum-length positive shaper with V(f) <= V for every f in
+/// [(1 - I/2) f_m, (1 + I/2) f_m]. The report's decision trees (Eqs. 31, 32, fitted for
+/// V = 0.05) give the number of humps and of impulses; the engine uses the impulse count as
+/// its first try, also tries one more impulse, and keeps the shortest verified shaper. The
+/// band is enforced continuously: sampled limits plus exchange rounds that add every local
+/// maximum of the sensitivity curve until none exceeds V.
+///
+/// FS (frequency sampled): minimum-length positive shaper with V <= V at `samples` evenly
+/// spaced frequencies of [f_lo, f_hi] (only there: between samples the curve may rise).
+///
+/// LS (least squares): positive amplitudes on `impulses` evenly spaced times over `duration`,
+/// minimising the mean of V^2 over `samples` evenly spaced frequencies of the band.
+
+#include <cstddef>
+
+#include "quell/core/expected.hpp"
+#include "quell/shaping/impulse_sequence.hpp"
+#include "quell/shaping/square_solver.hpp"
+
+namespace quell::shaping {
+
+/// Report Eq. 31 (V = 0.05): the number of sensitivity-curve humps of the SI shaper for
+/// insensitivity I at damping zeta (0, 1 or 2; 3 means "more than two", which the report
+/// leaves out).
+int si_tree_humps(double insensitivity, double zeta);
+/// Report Eq. 32 (V = 0.05): the number of impulses (2, 3 or 4; the tree ends at 4).
+int si_tree_impulses(double insensitivity, double zeta);
+
+struct BandShaper {
+  ImpulseSequence sequence;
+  double band_low_hz = 0.0;   ///< band the design covers
+  double band_high_hz = 0.0;
+  double peak_in_band = 0.0;  ///< largest residual on the band (SI), or at the samples (FS)
+  double objective = 0.0;     ///< length in s (SI, FS) or mean V^2 (LS)
+  int tree_impulses = 0;      ///< SI: the report's tree (V = 0.05) or the EI-count rule
+  int exchange_rounds = 0;    ///< SI: rounds until the band held
+};
+
+/// SI shaper. insensitivity in (0, 1.5], vtol in (0, 0.25]. No solution when no impulse
+/// count up to 8 reaches the band.
+Expected<BandShaper> solve_si(double frequency_hz, double zeta, double vtol,
+                              double insensitivity);
+
+/// FS shaper over [f_lo_hz, f_hi_hz] with `samples` (>= 2) sample frequencies.
+Expected<BandShaper> solve_fs(double f_lo_hz, double f_hi_hz, double zeta, double vtol,
+                              std::size_t samples);
+
+/// LS shaper: `impulses` (>= 2) on [0, duration_s], `samples` (>= 2) over the band.
+Expected<BandShaper> solve_ls(double f_lo_hz, double f_hi_hz, double zeta, std::size_t impulses,
+                              double duration_s, std::size_t samples);
+
+}  // namespace quell::shaping

@@ -1,0 +1,279 @@
+#include "quell/shaping/band.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "quell/core/units.hpp"
+#include "quell/core/validate.hpp"
+#include "quell/shaping/analysis.hpp"
+#include "quell/shaping/closed_form.hpp"
+#include "quell/shaping/constrained.hpp"
+
+namespace quell::shaping {
+
+namespace {
+
+double cubic(double a, double b, double c, double d, double z) {
+  return a + z * (b + z * (c + z * d));
+}
+
+// The undamped shaper with the largest insensitivity for n impulses: ZV (n = 2) or the
+// (n - 2)-hump EI. The SI and FS starts are these, stretched to the band.
+ImpulseSequence widest(std::size_t n, double frequency_hz, double vtol) {
+  if (n == 2) return zv(frequency_hz, 0.0);
+  const int humps = static_cast<int>(n) - 2;
+  return humps == 1 ? ei_undamped(frequency_hz, vtol)
+                    : ei_multi_hump_undamped(frequency_hz, vtol, humps);
+}
+
+// Band [low, high] (ratios) of the widest n-impulse shaper at level vtol, undamped.
+InsensitivityBand widest_band(std::size_t n, double vtol) {
+  auto band = insensitivity(widest(n, 1.0, vtol), 1.0, 0.0, vtol);
+  return band ? *band : InsensitivityBand{vtol, 1.0, 1.0, 0.0};
+}
+
+// Fewest impulses whose widest undamped shaper reaches width I at level vtol.
+int impulse_rule(double insensitivity, double vtol) {
+  for (std::size_t n = 2; n <= 8; ++n)
+    if (widest_band(n, vtol).width >= insensitivity) return static_cast<int>(n);
+  return 8;
+}
+
+// The widest n-impulse shaper with its times scaled so its band covers [lo, hi] (ratios to
+// f_m), as short as that allows: a start for the constrained designer.
+SquareState stretched_start(std::size_t n, double vtol, double lo, double hi) {
+  const InsensitivityBand b = widest_band(n, vtol);
+  // Times multiplied by s map the band [l, h] to [l / s, h / s].
+  double s = b.low / lo;
+  if (b.high / s < hi) s = 0.5 * (b.low + b.high) / (0.5 * (lo + hi));
+  const ImpulseSequence base = widest(n, 1.0, vtol);
+  SquareState st;
+  for (const Impulse& i : base.impulses()) st.impulses.push_back({i.time_s * s, i.amplitude});
+  return st;
+}
+
+// Starts for n impulses: the widest n-impulse shaper stretched to the band, and (n > 2) the
+// widest (n - 1)-impulse shaper stretched, its largest impulse split in two: the better
+// start when the band is just beyond what n - 1 impulses reach.
+std::vector<SquareState> starts(std::size_t n, double vtol, double lo, double hi) {
+  std::vector<SquareState> out{stretched_start(n, vtol, lo, hi)};
+  if (n > 2) {
+    SquareState s = stretched_start(n - 1, vtol, lo, hi);
+    auto big = std::max_element(s.impulses.begin(), s.impulses.end(),
+                                [](const Impulse& a, const Impulse& b) {
+                                  return a.amplitude < b.amplitude;
+                                });
+    const double dt = 0.01 * s.impulses.back().time_s;
+    Impulse second{big->time_s + dt, 0.5 * big->amplitude};
+    big->amplitude *= 0.5;
+    if (big != s.impulses.begin()) big->time_s -= dt;
+    s.impulses.insert(big + 1, second);
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+// A sequence from a solved state, without impulses the positivity bound drove to zero.
+ImpulseSequence sequence_of(const SquareState& st) {
+  std::vector<Impulse> kept;
+  for (const Impulse& i : st.impulses)
+    if (std::abs(i.amplitude) > 1e-13) kept.push_back(i);
+  return ImpulseSequence(std::move(kept));
+}
+
+std::vector<VibrationLimit> grid(double lo, double hi, double zeta, double level,
+                                 std::size_t count) {
+  std::vector<VibrationLimit> out;
+  for (std::size_t k = 0; k < count; ++k)
+    out.push_back({lo + (hi - lo) * static_cast<double>(k) / static_cast<double>(count - 1), zeta,
+                   level});
+  return out;
+}
+
+ConstrainedProblem band_problem(std::size_t n, std::vector<VibrationLimit> limits) {
+  ConstrainedProblem p;
+  p.equalities.impulses = n;
+  p.equalities.at_model = ModelCondition::kNone;
+  p.limits = std::move(limits);
+  p.positive = true;
+  return p;
+}
+
+void check_band(const char* where, double f_lo_hz, double f_hi_hz) {
+  require_positive(where, "f_lo_hz", f_lo_hz, "Hz");
+  require_positive(where, "f_hi_hz", f_hi_hz, "Hz");
+  if (!(f_hi_hz > f_lo_hz))
+    fail_input(where, "f_hi_hz = " + format_number(f_hi_hz) + " Hz must be > f_lo_hz = " +
+                          format_number(f_lo_hz) + " Hz");
+}
+
+// SI for one impulse count: sampled limits, then exchange rounds adding the curve's local
+// maxima until the whole band holds.
+Expected<BandShaper> si_with(std::size_t n, double f_m, double zeta, double vtol, double lo,
+                             double hi) {
+  constexpr double kSlack = 1e-11;
+  ConstrainedProblem p = band_problem(n, grid(lo, hi, zeta, vtol, 4 * n + 4));
+  const std::size_t base = p.limits.size();
+  SquareState state;
+  {
+    // The first round from every start; the exchange continues from the shortest.
+    std::optional<ConstrainedSolution> first;
+    std::string reason;
+    for (const SquareState& s : starts(n, vtol, lo, hi)) {
+      auto sol = solve_constrained(p, f_m, zeta, s);
+      if (!sol) {
+        reason = sol.error().reason;
+      } else if (!first || sol->objective < first->objective) {
+        first = std::move(*sol);
+      }
+    }
+    if (!first) return no_solution(std::to_string(n) + " impulses: " + reason);
+    state = first->state;
+  }
+  BandShaper out;
+  for (int round = 0; round < 12; ++round) {
+    if (round > 0) {
+      auto sol = solve_constrained(p, f_m, zeta, state);
+      if (!sol) return no_solution(std::to_string(n) + " impulses: " + sol.error().reason);
+      state = sol->state;
+    }
+    const ImpulseSequence seq = sequence_of(state);
+    const BandPeak peak = band_peak(seq, zeta, lo * f_m, hi * f_m, 201);
+    out.exchange_rounds = round + 1;
+    if (peak.residual <= vtol + kSlack) {
+      out.sequence = seq;
+      out.peak_in_band = peak.residual;
+      out.objective = seq.duration_s();
+      return out;
+    }
+    p.limits.resize(base);
+    for (const SensitivityPoint& m : peak.maxima)
+      if (m.residual > vtol - 1e-4) p.limits.push_back({m.frequency_hz / f_m, zeta, vtol});
+  }
+  return no_solution(std::to_string(n) + " impulses: the band still exceeds V after 12 rounds");
+}
+
+}  // namespace
+
+int si_tree_humps(double insensitivity, double zeta) {
+  if (insensitivity < cubic(0.2218, 0.3143, 0.1819, 0.4934, zeta)) return 0;
+  if (insensitivity < cubic(0.5916, 0.7647, 0.60, 0.3708, zeta)) return 1;
+  if (insensitivity < cubic(0.8737, 1.0616, -0.2847, 3.2461, zeta)) return 2;
+  return 3;
+}
+
+int si_tree_impulses(double insensitivity, double zeta) {
+  if (insensitivity < cubic(0.06363, 0.01044, 0.07064, 0.40815, zeta)) return 2;
+  if (insensitivity < cubic(0.3991, 0.6313, 0.3559, 2.3052, zeta)) return 3;
+  return 4;
+}
+
+Expected<BandShaper> solve_si(double frequency_hz, double zeta, double vtol,
+                              double insensitivity) {
+  constexpr const char* kWhere = "shaping::solve_si";
+  require_positive(kWhere, "frequency_hz", frequency_hz, "Hz");
+  require_damping(kWhere, "zeta", zeta);
+  require_in_range(kWhere, "vtol", vtol, 0.0, false, 0.25, true);
+  require_in_range(kWhere, "insensitivity", insensitivity, 0.0, false, 1.5, true);
+  const double lo = 1.0 - insensitivity / 2, hi = 1.0 + insensitivity / 2;
+  // The report's tree holds for V = 0.05 and gives 4 for every I beyond three impulses; the
+  // EI-count rule extends it (and is the rule for other V).
+  const int rule = impulse_rule(insensitivity, vtol);
+  int first = rule;
+  if (vtol == 0.05 && si_tree_impulses(insensitivity, zeta) < 4)
+    first = si_tree_impulses(insensitivity, zeta);
+  std::optional<BandShaper> best;
+  std::string reasons;
+  for (int n = first; n <= 8; ++n) {
+    auto r = si_with(static_cast<std::size_t>(n), frequency_hz, zeta, vtol, lo, hi);
+    if (r) {
+      r->tree_impulses = first;
+      if (!best || r->objective < best->objective - 1e-12) best = std::move(*r);
+      if (n >= first + 1) break;  // one more impulse than the first success is tried
+    } else {
+      reasons += (reasons.empty() ? "" : "; ") + r.error().reason;
+    }
+  }
+  if (!best)
+    return no_solution("si: no shaper with up to 8 impulses keeps V <= " + format_number(vtol) +
+                       " on a band of width " + format_number(insensitivity) + " (" + reasons +
+                       ")");
+  best->band_low_hz = lo * frequency_hz;
+  best->band_high_hz = hi * frequency_hz;
+  return std::move(*best);
+}
+
+Expected<BandShaper> solve_fs(double f_lo_hz, double f_hi_hz, double zeta, double vtol,
+                              std::size_t samples) {
+  constexpr const char* kWhere = "shaping::solve_fs";
+  check_band(kWhere, f_lo_hz, f_hi_hz);
+  require_damping(kWhere, "zeta", zeta);
+  require_in_range(kWhere, "vtol", vtol, 0.0, false, 1.0, false);
+  require_count_at_least(kWhere, "samples", samples, 2);
+  const double f_m = 0.5 * (f_lo_hz + f_hi_hz);
+  const double lo = f_lo_hz / f_m, hi = f_hi_hz / f_m;
+  const int first = impulse_rule(hi - lo, vtol);
+  std::optional<BandShaper> best;
+  std::string reasons;
+  for (int n = std::max(2, first - 1); n <= std::min(8, first + 1); ++n) {
+    const ConstrainedProblem p =
+        band_problem(static_cast<std::size_t>(n), grid(lo, hi, zeta, vtol, samples));
+    std::optional<ConstrainedSolution> found;
+    for (const SquareState& s : starts(static_cast<std::size_t>(n), vtol, lo, hi)) {
+      auto one = solve_constrained(p, f_m, zeta, s);
+      if (one && (!found || one->objective < found->objective)) found = std::move(*one);
+    }
+    auto sol = found ? Expected<ConstrainedSolution>(std::move(*found))
+                     : no_solution("no start reached a point meeting every sample");
+    if (!sol) {
+      reasons += (reasons.empty() ? "" : "; ") + std::to_string(n) + " impulses: " +
+                 sol.error().reason;
+      continue;
+    }
+    BandShaper b;
+    b.sequence = sequence_of(sol->state);
+    b.objective = b.sequence.duration_s();
+    b.tree_impulses = first;
+    for (const VibrationLimit& l : p.limits)
+      b.peak_in_band =
+          std::max(b.peak_in_band, residual_vibration(b.sequence, l.ratio * f_m, zeta));
+    if (!best || b.objective < best->objective - 1e-12) best = std::move(b);
+  }
+  if (!best) return no_solution("fs: " + reasons);
+  best->band_low_hz = f_lo_hz;
+  best->band_high_hz = f_hi_hz;
+  return std::move(*best);
+}
+
+Expected<BandShaper> solve_ls(double f_lo_hz, double f_hi_hz, double zeta, std::size_t impulses,
+                              double duration_s, std::size_t samples) {
+  constexpr const char* kWhere = "shaping::solve_ls";
+  check_band(kWhere, f_lo_hz, f_hi_hz);
+  require_damping(kWhere, "zeta", zeta);
+  require_count_at_least(kWhere, "impulses", impulses, 2);
+  require_positive(kWhere, "duration_s", duration_s, "s");
+  require_count_at_least(kWhere, "samples", samples, 2);
+  const double f_m = 0.5 * (f_lo_hz + f_hi_hz);
+  ConstrainedProblem p = band_problem(impulses, {});
+  p.objective = Objective::kLeastSquares;
+  p.samples = grid(f_lo_hz / f_m, f_hi_hz / f_m, zeta, 1.0, samples);
+  SquareState start;
+  for (std::size_t i = 0; i < impulses; ++i)
+    start.impulses.push_back(
+        {duration_s * static_cast<double>(i) / static_cast<double>(impulses - 1),
+         1.0 / static_cast<double>(impulses)});
+  auto sol = solve_constrained(p, f_m, zeta, start);
+  if (!sol) return no_solution("ls: " + sol.error().reason);
+  BandShaper b;
+  b.sequence = sequence_of(sol->state);
+  b.objective = sol->objective;
+  b.band_low_hz = f_lo_hz;
+  b.band_high_hz = f_hi_hz;
+  b.peak_in_band = band_peak(b.sequence, zeta, f_lo_hz, f_hi_hz).residual;
+  return b;
+}
+
+}  // namespace quell::shaping
