@@ -38,6 +38,7 @@ struct DesignArgs {
   std::size_t grid = 5;
   double duration_s = 0.0;
   std::vector<std::string> limits;  // "FREQ_HZ:V[:ZETA]"
+  bool fit = false;
 };
 
 // Splits "a:b[:c...]" into numbers, naming the option in errors.
@@ -118,6 +119,7 @@ void run_design(const DesignArgs& a) {
   spec.samples = a.samples;
   spec.grid_impulses = a.grid;
   spec.duration_s = a.duration_s;
+  spec.fit = a.fit;
   for (const std::string& l : a.limits) {
     const auto v = parse_fields(kWhere, "--limit", l, 2, 3, "FREQ_HZ:V or FREQ_HZ:V:ZETA");
     spec.limits.push_back({v[0], v.size() == 3 ? v[2] : 0.0, v[1]});
@@ -338,6 +340,10 @@ void add_shaper_commands(CLI::App& app) {
       ->capture_default_str();
   design->add_option("--duration", d->duration_s,
                      "ls: length of the time grid, s (default one period of the band centre)");
+  design->add_flag("--fit", d->fit,
+                   "return the report's published fit instead of the exact shaper (ei Eq. 22, ei2 "
+                   "Eq. 30, negzv/negzvd/negei Tables 1-4, si Eq. 36, two-mode direct zvd Eq. 14); "
+                   "the constraints then show how far the fit misses");
   design->add_option("--limit", d->limits,
                      "negzv, negzvd, negei: vibration limit FREQ_HZ:V[:ZETA] at another mode "
                      "(repeatable; report's 7 Hz example: --limit 7:0.5); amplitudes are then "

@@ -62,10 +62,9 @@ std::vector<SquareState> starts(std::size_t n, double vtol, double lo, double hi
   std::vector<SquareState> out{stretched_start(n, vtol, lo, hi)};
   if (n > 2) {
     SquareState s = stretched_start(n - 1, vtol, lo, hi);
-    auto big = std::max_element(s.impulses.begin(), s.impulses.end(),
-                                [](const Impulse& a, const Impulse& b) {
-                                  return a.amplitude < b.amplitude;
-                                });
+    auto big = std::max_element(
+        s.impulses.begin(), s.impulses.end(),
+        [](const Impulse& a, const Impulse& b) { return a.amplitude < b.amplitude; });
     const double dt = 0.01 * s.impulses.back().time_s;
     Impulse second{big->time_s + dt, 0.5 * big->amplitude};
     big->amplitude *= 0.5;
@@ -88,8 +87,8 @@ std::vector<VibrationLimit> grid(double lo, double hi, double zeta, double level
                                  std::size_t count) {
   std::vector<VibrationLimit> out;
   for (std::size_t k = 0; k < count; ++k)
-    out.push_back({lo + (hi - lo) * static_cast<double>(k) / static_cast<double>(count - 1), zeta,
-                   level});
+    out.push_back(
+        {lo + (hi - lo) * static_cast<double>(k) / static_cast<double>(count - 1), zeta, level});
   return out;
 }
 
@@ -106,8 +105,8 @@ void check_band(const char* where, double f_lo_hz, double f_hi_hz) {
   require_positive(where, "f_lo_hz", f_lo_hz, "Hz");
   require_positive(where, "f_hi_hz", f_hi_hz, "Hz");
   if (!(f_hi_hz > f_lo_hz))
-    fail_input(where, "f_hi_hz = " + format_number(f_hi_hz) + " Hz must be > f_lo_hz = " +
-                          format_number(f_lo_hz) + " Hz");
+    fail_input(where, "f_hi_hz = " + format_number(f_hi_hz) +
+                          " Hz must be > f_lo_hz = " + format_number(f_lo_hz) + " Hz");
 }
 
 // SI for one impulse count: sampled limits, then exchange rounds adding the curve's local
@@ -171,8 +170,21 @@ int si_tree_impulses(double insensitivity, double zeta) {
   return 4;
 }
 
-Expected<BandShaper> solve_si(double frequency_hz, double zeta, double vtol,
-                              double insensitivity) {
+std::optional<ImpulseSequence> si_fit(double frequency_hz, double zeta, double vtol,
+                                      double insensitivity) {
+  constexpr const char* kWhere = "shaping::si_fit";
+  require_positive(kWhere, "frequency_hz", frequency_hz, "Hz");
+  require_damping(kWhere, "zeta", zeta);
+  require_in_range(kWhere, "insensitivity", insensitivity, 0.0, false, 1.5, true);
+  if (vtol != 0.05 || si_tree_impulses(insensitivity, zeta) != 2) return std::nullopt;
+  const double I = insensitivity;
+  const double a1 = cubic(0.5, 0.7623, -0.0320, -0.2550, zeta);
+  const double t2 = cubic(0.4839 + 0.2522 * I, -0.0253 - 0.0066 * I, -0.02519 + 0.03407 * I,
+                          -0.09932 - 0.0665 * I, zeta);
+  return ImpulseSequence({{0.0, a1}, {t2 * damped_period_s(frequency_hz, zeta), 1.0 - a1}});
+}
+
+Expected<BandShaper> solve_si(double frequency_hz, double zeta, double vtol, double insensitivity) {
   constexpr const char* kWhere = "shaping::solve_si";
   require_positive(kWhere, "frequency_hz", frequency_hz, "Hz");
   require_damping(kWhere, "zeta", zeta);
@@ -229,8 +241,8 @@ Expected<BandShaper> solve_fs(double f_lo_hz, double f_hi_hz, double zeta, doubl
     auto sol = found ? Expected<ConstrainedSolution>(std::move(*found))
                      : no_solution("no start reached a point meeting every sample");
     if (!sol) {
-      reasons += (reasons.empty() ? "" : "; ") + std::to_string(n) + " impulses: " +
-                 sol.error().reason;
+      reasons +=
+          (reasons.empty() ? "" : "; ") + std::to_string(n) + " impulses: " + sol.error().reason;
       continue;
     }
     BandShaper b;

@@ -151,8 +151,7 @@ struct Evaluator {
 double nlopt_objective(unsigned, const double* x, double* grad, void* data) {
   return static_cast<Evaluator*>(data)->objective(x, grad);
 }
-void nlopt_equalities(unsigned, double* out, unsigned, const double* x, double* grad,
-                      void* data) {
+void nlopt_equalities(unsigned, double* out, unsigned, const double* x, double* grad, void* data) {
   static_cast<Evaluator*>(data)->equality_values(x, out, grad);
 }
 void nlopt_inequalities(unsigned, double* out, unsigned, const double* x, double* grad,
@@ -260,8 +259,8 @@ Expected<ConstrainedSolution> solve_constrained(const ConstrainedProblem& proble
   ev.fixed = pack_state(eqp, start, frequency_hz);
   ev.limit_vectors = vector_problem(ev.n, problem.limits);
   ev.sample_vectors = vector_problem(ev.n, problem.samples);
-  ev.inequalities = problem.limits.size() + (problem.peak ? 2 * (ev.n - 1) : 0) +
-                    (ev.fixed_times ? 0 : ev.n - 2);
+  ev.inequalities =
+      problem.limits.size() + (problem.peak ? 2 * (ev.n - 1) : 0) + (ev.fixed_times ? 0 : ev.n - 2);
   const std::size_t nv = ev.variables();
   if (!ev.fixed_times && ev.equalities > nv)
     fail_input(kWhere, "the problem has " + std::to_string(ev.equalities) +
@@ -326,7 +325,8 @@ Expected<ConstrainedSolution> solve_constrained(const ConstrainedProblem& proble
     return no_solution("no point meets every constraint (largest violation " +
                        format_number(worst) + ")");
   // Within the verified 1e-10, bounds met only to rounding (a time of -1e-29 s) are met.
-  for (Eigen::Index i = 0; i < xv.size(); ++i) xv(i) = std::max(xv(i), lb[static_cast<std::size_t>(i)]);
+  for (Eigen::Index i = 0; i < xv.size(); ++i)
+    xv(i) = std::max(xv(i), lb[static_cast<std::size_t>(i)]);
   ConstrainedSolution sol;
   sol.objective = ev.objective(xv.data(), nullptr);
   sol.max_violation = std::max(0.0, worst);

@@ -164,7 +164,9 @@ bool uses_peak(Family family) {
 }
 
 std::string_view to_string(Method method) {
-  return method == Method::kClosedForm ? "closed-form" : "solver";
+  return method == Method::kClosedForm ? "closed-form"
+         : method == Method::kSolved   ? "solver"
+                                       : "fit";
 }
 
 Expected<Shaper> design(Family family, const ShaperSpec& spec_in) {
@@ -213,6 +215,44 @@ Expected<Shaper> design(Family family, const ShaperSpec& spec_in) {
   out.family = family;
   out.spec = spec;
   out.modes = {spec.mode};
+  if (spec.fit) {
+    std::optional<ImpulseSequence> fitted;
+    std::string range;
+    switch (family) {
+      case Family::kEi:
+        if (humps == 1) fitted = ei_fit(f, z, spec.vtol);
+        range = "ei has the fit Eq. 22 for one hump";
+        break;
+      case Family::kEi2:
+        if (spec.vtol == 0.05) fitted = ei2_fit_v5(f, z);
+        range = "ei2's fit Eq. 30 is for vtol = 0.05";
+        break;
+      case Family::kNegZv:
+      case Family::kNegZvd:
+      case Family::kNegEi:
+        if (spec.limits.empty())
+          fitted = negative_table_fit(family == Family::kNegZv    ? NegativeKind::kZv
+                                      : family == Family::kNegZvd ? NegativeKind::kZvd
+                                                                  : NegativeKind::kEi,
+                                      f, z, spec.peak, spec.vtol);
+        range = "Tables 1-4 cover P in {1, 2, 3} (negei: vtol 0.05 or 0.1), without limits";
+        break;
+      case Family::kSi:
+        fitted = si_fit(f, z, spec.vtol, spec.insensitivity);
+        range = "Eq. 36 covers vtol = 0.05 and the two-impulse range of tree 32";
+        break;
+      default:
+        range = std::string(to_string(family)) + " has no published fit";
+        break;
+    }
+    if (!fitted)
+      return no_solution(std::string(to_string(family)) + ": no fit for this request (" + range +
+                         ")");
+    out.sequence = *fitted;
+    out.method = Method::kFit;
+    out.checks = checks_for(out, humps);  // how far the fit misses; not enforced
+    return out;
+  }
   switch (family) {
     case Family::kZv:
       out.sequence = zv(f, z);
@@ -331,7 +371,11 @@ Expected<Shaper> design(Family family, const std::vector<Mode>& modes, MultiMode
       auto s = design(family, one);
       if (!s) return no_solution("mode " + std::to_string(i) + ": " + s.error().reason);
       out.sequence = i == 0 ? s->sequence : convolve(out.sequence, s->sequence);
-      if (s->method == Method::kSolved) out.method = Method::kSolved;
+      if (s->method == Method::kFit || out.method == Method::kFit) {
+        out.method = Method::kFit;
+      } else if (s->method == Method::kSolved) {
+        out.method = Method::kSolved;
+      }
       for (ConstraintCheck c : s->checks) {
         c.name = "mode " + std::to_string(i) + " (alone): " + c.name;
         out.checks.push_back(c);
@@ -344,12 +388,19 @@ Expected<Shaper> design(Family family, const std::vector<Mode>& modes, MultiMode
     if (modes.size() != 2)
       fail_input(kWhere, "multi = direct solves two modes; " + std::to_string(modes.size()) +
                              " were given (use convolve)");
-    auto solved = solve_two_mode_direct(modes[0], modes[1], family == Family::kZvd ? 1 : 0);
-    if (!solved)
-      return no_solution(std::string(to_string(family)) + " direct: " + solved.error().reason);
-    out.sequence = solved->sequence;
-    out.method =
-        modes[0].zeta == 0.0 && modes[1].zeta == 0.0 ? Method::kClosedForm : Method::kSolved;
+    if (spec.fit) {
+      if (family != Family::kZvd)
+        return no_solution("zv direct: no published fit (Eq. 14 is the two-mode zvd fit)");
+      out.sequence = two_mode_zvd_fit(modes[0], modes[1]);
+      out.method = Method::kFit;
+    } else {
+      auto solved = solve_two_mode_direct(modes[0], modes[1], family == Family::kZvd ? 1 : 0);
+      if (!solved)
+        return no_solution(std::string(to_string(family)) + " direct: " + solved.error().reason);
+      out.sequence = solved->sequence;
+      out.method =
+          modes[0].zeta == 0.0 && modes[1].zeta == 0.0 ? Method::kClosedForm : Method::kSolved;
+    }
   }
   // The combined sequence against every mode.
   out.checks.erase(std::remove_if(out.checks.begin(), out.checks.end(),
@@ -371,6 +422,7 @@ Expected<Shaper> design(Family family, const std::vector<Mode>& modes, MultiMode
       add(out.checks, "derivative 1 of the vibration vector at mode " + std::to_string(i),
           vibration_derivative(out.sequence, modes[i].frequency_hz, modes[i].zeta, 1), 0.0);
   }
+  if (out.method == Method::kFit) return out;  // the checks say how far the fit misses
   for (const ConstraintCheck& c : out.checks)
     if (!(c.residual <= 1e-9))
       return no_solution(std::string(to_string(family)) + ": constraint '" + c.name +

@@ -307,3 +307,16 @@ TEST(Cli, BandAndLimitOptionsAreValidated) {
   EXPECT_EQ(wide.code, 2);
   EXPECT_THAT(wide.err, HasSubstr("insensitivity"));
 }
+
+TEST(Cli, FitMethodIsReportedAndItsMissesShown) {
+  const CliRun r = quell("shaper design negzvd --freq 2 --zeta 0.1 --fit --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json d = json::parse(r.out);
+  EXPECT_EQ(d["method"], "fit");
+  double worst = 0.0;
+  for (const auto& c : d["constraints"]) worst = std::max(worst, c["residual"].get<double>());
+  EXPECT_GT(worst, 0.0);
+  const CliRun none = quell("shaper design negzvd --freq 2 --peak 1.5 --fit");
+  EXPECT_EQ(none.code, 1);
+  EXPECT_THAT(none.err, HasSubstr("no fit"));
+}

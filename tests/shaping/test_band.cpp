@@ -4,9 +4,9 @@
 #include <cmath>
 #include <random>
 
-#include <Eigen/Dense>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
 #include "quell/core/units.hpp"
 #include "quell/shaping/analysis.hpp"
@@ -61,8 +61,7 @@ TEST(SiTrees, ImpulseThresholdsAreTheWidestShapersInsensitivities) {
   // The tree's first two thresholds at zeta = 0 are the 5% insensitivities of ZV and of the
   // three-impulse EI: the widest 2- and 3-impulse shapers (independent: analysis).
   EXPECT_NEAR(qs::insensitivity(qs::zv(1.0, 0.0), 1.0, 0.0, 0.05)->width, 0.06363, 2e-4);
-  EXPECT_NEAR(qs::insensitivity(qs::ei_undamped(1.0, 0.05), 1.0, 0.0, 0.05)->width, 0.3991,
-              5e-4);
+  EXPECT_NEAR(qs::insensitivity(qs::ei_undamped(1.0, 0.05), 1.0, 0.0, 0.05)->width, 0.3991, 5e-4);
 }
 
 TEST(Si, TwoImpulseShaperMatchesReportEq36) {
@@ -72,13 +71,10 @@ TEST(Si, TwoImpulseShaperMatchesReportEq36) {
       const auto r = qs::solve_si(1.0, zeta, 0.05, I);
       ASSERT_TRUE(r.has_value()) << r.error().reason;
       ASSERT_EQ(r->sequence.size(), 2u);
-      const double a1 = 0.5 + zeta * (0.7623 + zeta * (-0.0320 - 0.2550 * zeta));
-      const double t2 = (0.4839 + 0.2522 * I) + (-0.0253 - 0.0066 * I) * zeta +
-                        (-0.02519 + 0.03407 * I) * zeta * zeta +
-                        (-0.09932 - 0.0665 * I) * zeta * zeta * zeta;
-      const double td = quell::damped_period_s(1.0, zeta);
-      EXPECT_NEAR(r->sequence[0].amplitude, a1, 2e-3) << "zeta " << zeta << " I " << I;
-      EXPECT_NEAR(r->sequence[1].time_s / td, t2, 2e-3) << "zeta " << zeta << " I " << I;
+      const auto fit = qs::si_fit(1.0, zeta, 0.05, I);
+      ASSERT_TRUE(fit.has_value());
+      EXPECT_NEAR(r->sequence[0].amplitude, (*fit)[0].amplitude, 2e-3) << zeta << " " << I;
+      EXPECT_NEAR(r->sequence[1].time_s, (*fit)[1].time_s, 2e-3) << zeta << " " << I;
       expect_band_covers(r->sequence, 1.0, zeta, 0.05, 1 - I / 2, 1 + I / 2);
     }
   }
@@ -164,9 +160,9 @@ TEST(Ls, MatchesTheClosedFormQuadraticMinimumWhenPositive) {
     const double w = quell::rad_per_s(lo + (hi - lo) * k / (samples - 1.0));
     for (std::size_t i = 0; i < n; ++i)
       for (std::size_t j = 0; j < n; ++j)
-        Q(i, j) += std::cos(w * dur * (static_cast<double>(i) - static_cast<double>(j)) /
-                            (n - 1.0)) /
-                   samples;
+        Q(i, j) +=
+            std::cos(w * dur * (static_cast<double>(i) - static_cast<double>(j)) / (n - 1.0)) /
+            samples;
   }
   const Eigen::VectorXd qi = Q.ldlt().solve(Eigen::VectorXd::Ones(n));
   const Eigen::VectorXd a = qi / qi.sum();
@@ -201,8 +197,8 @@ TEST(NegativeLimits, InactiveLimitReturnsTheUnlimitedShaperAndBadLimitsThrow) {
   const auto free = qs::solve_negative(qs::NegativeKind::kZvd, 2.0, 0.05, 1.0);
   ASSERT_TRUE(free.has_value());
   const double v9 = qs::residual_vibration(free->sequence, 9.0, 0.0);
-  const auto same =
-      qs::solve_negative_limited(qs::NegativeKind::kZvd, 2.0, 0.05, 1.0, 0.05, {{9.0, 0.0, v9 + 0.1}});
+  const auto same = qs::solve_negative_limited(qs::NegativeKind::kZvd, 2.0, 0.05, 1.0, 0.05,
+                                               {{9.0, 0.0, v9 + 0.1}});
   ASSERT_TRUE(same.has_value());
   EXPECT_DOUBLE_EQ(same->sequence.duration_s(), free->sequence.duration_s());
   const auto tight = qs::solve_negative_limited(qs::NegativeKind::kZvd, 2.0, 0.05, 1.0, 0.05,
@@ -222,6 +218,28 @@ TEST(NegativeLimits, InactiveLimitReturnsTheUnlimitedShaperAndBadLimitsThrow) {
   spec.mode = {1.0, 0.0};
   spec.limits = {{7.0, 0.0, 0.5}};
   EXPECT_THROW((void)qs::design(qs::Family::kZvd, spec), std::invalid_argument);
+}
+
+TEST(Design, FitMethodReturnsThePublishedFitWithItsMisses) {
+  qs::ShaperSpec spec;
+  spec.mode = {2.0, 0.1};
+  spec.fit = true;
+  const auto ei = qs::design(qs::Family::kEi, spec);
+  ASSERT_TRUE(ei.has_value()) << ei.error().reason;
+  EXPECT_EQ(ei->method, qs::Method::kFit);
+  EXPECT_EQ(qs::to_string(ei->method), "fit");
+  double worst = 0.0;
+  for (const auto& c : ei->checks) worst = std::max(worst, c.residual);
+  EXPECT_GT(worst, 1e-9);  // a fit is approximate, and the checks say so
+  EXPECT_LT(worst, 0.05);  // the slope f dV/df misses by about 0.016 at zeta 0.1
+  spec.peak = 1.5;         // Tables 1-4 are for P in {1, 2, 3}
+  EXPECT_FALSE(qs::design(qs::Family::kNegZvd, spec).has_value());
+  EXPECT_FALSE(qs::design(qs::Family::kZvd, spec).has_value());  // no fit: exact anyway
+  spec.insensitivity = 0.03;
+  spec.vtol = 0.05;
+  const auto si = qs::design(qs::Family::kSi, spec);
+  ASSERT_TRUE(si.has_value());
+  EXPECT_EQ(si->sequence.size(), 2u);
 }
 
 TEST(Design, BandFamiliesValidateTheirOptions) {

@@ -17,6 +17,7 @@
 /// minimising the mean of V^2 over `samples` evenly spaced frequencies of the band.
 
 #include <cstddef>
+#include <optional>
 
 #include "quell/core/expected.hpp"
 #include "quell/shaping/impulse_sequence.hpp"
@@ -31,9 +32,14 @@ int si_tree_humps(double insensitivity, double zeta);
 /// Report Eq. 32 (V = 0.05): the number of impulses (2, 3 or 4; the tree ends at 4).
 int si_tree_impulses(double insensitivity, double zeta);
 
+/// Report Eq. 36: the fitted two-impulse SI shaper (V = 0.05, times in damped periods).
+/// Empty outside its range (vtol != 0.05, or tree 32 gives more than two impulses).
+std::optional<ImpulseSequence> si_fit(double frequency_hz, double zeta, double vtol,
+                                      double insensitivity);
+
 struct BandShaper {
   ImpulseSequence sequence;
-  double band_low_hz = 0.0;   ///< band the design covers
+  double band_low_hz = 0.0;  ///< band the design covers
   double band_high_hz = 0.0;
   double peak_in_band = 0.0;  ///< largest residual on the band (SI), or at the samples (FS)
   double objective = 0.0;     ///< length in s (SI, FS) or mean V^2 (LS)
@@ -43,8 +49,7 @@ struct BandShaper {
 
 /// SI shaper. insensitivity in (0, 1.5], vtol in (0, 0.25]. No solution when no impulse
 /// count up to 8 reaches the band.
-Expected<BandShaper> solve_si(double frequency_hz, double zeta, double vtol,
-                              double insensitivity);
+Expected<BandShaper> solve_si(double frequency_hz, double zeta, double vtol, double insensitivity);
 
 /// FS shaper over [f_lo_hz, f_hi_hz] with `samples` (>= 2) sample frequencies.
 Expected<BandShaper> solve_fs(double f_lo_hz, double f_hi_hz, double zeta, double vtol,

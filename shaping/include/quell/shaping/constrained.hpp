@@ -57,9 +57,9 @@ struct ConstrainedProblem {
 
 struct ConstrainedSolution {
   SquareState state;
-  double objective = 0.0;          ///< tau_n, or the mean of V^2
-  double max_violation = 0.0;      ///< largest equality |residual| or limit excess
-  int evaluations = 0;             ///< objective evaluations by SLSQP
+  double objective = 0.0;      ///< tau_n, or the mean of V^2
+  double max_violation = 0.0;  ///< largest equality |residual| or limit excess
+  int evaluations = 0;         ///< objective evaluations by SLSQP
 };
 
 /// Solves from `start` (same unknowns as the problem). Throws std::invalid_argument for a

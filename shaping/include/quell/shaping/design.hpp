@@ -46,8 +46,9 @@ bool uses_peak(Family family);
 enum class Method {
   kClosedForm,  ///< exact formula
   kSolved,      ///< constraint solver (verified against every constraint)
+  kFit,         ///< the report's published curve fit, on request (ShaperSpec::fit): approximate
 };
-/// "closed-form" or "solver".
+/// "closed-form", "solver" or "fit".
 std::string_view to_string(Method method);
 
 /// A mode of vibration: undamped natural frequency in Hz and damping ratio.
@@ -79,6 +80,12 @@ struct ShaperSpec {
   /// Negative families: vibration limits at further modes (report's 7 Hz example); the
   /// amplitudes are then solved too and no longer [P, -2P, ...].
   std::vector<ModeLimit> limits;
+  /// Return the report's published fit instead of the exact shaper: ei (Eq. 22), ei2 (Eq. 30,
+  /// V = 0.05), negzv / negzvd / negei (Tables 1-4: P in {1, 2, 3}; negei V in {0.05, 0.1}),
+  /// si (Eq. 36: V = 0.05, the two-impulse range of tree 32), two-mode direct zvd (Eq. 14).
+  /// The checks then say how far the fit misses (they are not enforced); no solution when the
+  /// family has no fit or the request is outside the fit's range.
+  bool fit = false;
 };
 
 /// One constraint the shaper promises, re-evaluated on the returned sequence.
