@@ -8,6 +8,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "quell/shaping/band.hpp"
 #include "quell/shaping/design.hpp"
 #include "quell/shaping/hump_ei.hpp"
 #include "quell/shaping/multi_mode.hpp"
@@ -87,6 +88,67 @@ std::vector<Case> two_mode_cases() {
   return c;
 }
 
+std::vector<Case> si_cases() {
+  std::vector<Case> c;
+  for (double I : {0.05, 0.2, 0.3, 0.5, 0.8})
+    for (double z : {0.0, 0.05, 0.1})
+      for (double v : {0.03, 0.05})
+        c.push_back([=] { return quell::shaping::solve_si(1.0, z, v, I).has_value(); });
+  return c;
+}
+
+std::vector<Case> fs_cases() {
+  std::vector<Case> c;
+  for (double w : {0.1, 0.3, 0.6})
+    for (double z : {0.0, 0.1})
+      c.push_back([=] {
+        return quell::shaping::solve_fs(1.0 - w / 2, 1.0 + w / 2, z, 0.05, 9).has_value();
+      });
+  return c;
+}
+
+std::vector<Case> ls_cases() {
+  std::vector<Case> c;
+  for (double w : {0.1, 0.3, 0.6})
+    for (std::size_t n : {4, 6, 8})
+      c.push_back([=] {
+        return quell::shaping::solve_ls(1.0 - w / 2, 1.0 + w / 2, 0.05, n, 1.0, 41).has_value();
+      });
+  return c;
+}
+
+std::vector<Case> negative_limited_cases(bool limited) {
+  std::vector<Case> c;
+  for (double f_hi : {5.0, 7.0, 9.0})
+    for (double z : {0.0, 0.05})
+      c.push_back([=] {
+        const std::vector<quell::shaping::ModeLimit> lim{{f_hi, 0.0, 0.5}};
+        return limited ? quell::shaping::solve_negative_limited(quell::shaping::NegativeKind::kEi,
+                                                                1.0, z, 1.0, 0.05, lim)
+                             .has_value()
+                       : quell::shaping::solve_negative(quell::shaping::NegativeKind::kEi, 1.0, z,
+                                                        1.0, 0.05)
+                             .has_value();
+      });
+  return c;
+}
+
+void BM_Design_Si(benchmark::State& s) {
+  run_grid(s, si_cases());
+}
+void BM_Design_Fs(benchmark::State& s) {
+  run_grid(s, fs_cases());
+}
+void BM_Design_Ls(benchmark::State& s) {
+  run_grid(s, ls_cases());
+}
+void BM_Design_NegEi_Limited(benchmark::State& s) {
+  run_grid(s, negative_limited_cases(true));
+}
+void BM_Design_NegEi_Unlimited(benchmark::State& s) {
+  run_grid(s, negative_limited_cases(false));
+}
+
 void BM_Design_ClosedForms(benchmark::State& s) {
   run_grid(s, closed_form_cases());
 }
@@ -127,12 +189,23 @@ BENCHMARK(BM_Design_NegZvd_Warm)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Design_NegEi_Warm)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Design_NegEi_Cold)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Design_TwoModeZvdDirect)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Design_Si)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_Design_Fs)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_Design_Ls)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Design_NegEi_Limited)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_Design_NegEi_Unlimited)->Unit(benchmark::kMillisecond);
 
 const bool r1 =
     quell::bench::register_ratio({"BM_Design_Ei1_Warm", "BM_Design_Ei1_Cold",
                                   "damped EI grid: warm start vs continuation from zeta = 0"});
 const bool r2 = quell::bench::register_ratio(
     {"BM_Design_Ei3_Warm", "BM_Design_Ei3_Cold", "damped 3-hump EI grid: warm vs cold"});
+const bool r4 = quell::bench::register_ratio(
+    {"BM_Design_Si", "BM_Design_Ei1_Warm",
+     "SI grid (SLSQP + exchange) vs the damped EI grid (square Newton)"});
+const bool r5 = quell::bench::register_ratio(
+    {"BM_Design_NegEi_Limited", "BM_Design_NegEi_Unlimited",
+     "negative EI with a 50% limit at a high mode vs without (same grid)"});
 const bool r3 =
     quell::bench::register_ratio({"BM_Design_NegEi_Warm", "BM_Design_NegEi_Cold",
                                   "negative EI grid: table/guess start vs homotopy in P"});

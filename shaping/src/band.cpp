@@ -119,15 +119,21 @@ Expected<BandShaper> si_with(std::size_t n, double f_m, double zeta, double vtol
   SquareState state;
   {
     // The first round from every start; the exchange continues from the shortest.
+    // A small evaluation budget first; a large one only if no start converged in it
+    // (degenerate optima next to the reach of n - 1 impulses).
     std::optional<ConstrainedSolution> first;
     std::string reason;
-    for (const SquareState& s : starts(n, vtol, lo, hi)) {
-      auto sol = solve_constrained(p, f_m, zeta, s);
-      if (!sol) {
-        reason = sol.error().reason;
-      } else if (!first || sol->objective < first->objective) {
-        first = std::move(*sol);
+    for (const int budget : {400, 6000}) {
+      p.max_evaluations = budget;
+      for (const SquareState& s : starts(n, vtol, lo, hi)) {
+        auto sol = solve_constrained(p, f_m, zeta, s);
+        if (!sol) {
+          reason = sol.error().reason;
+        } else if (!first || sol->objective < first->objective) {
+          first = std::move(*sol);
+        }
       }
+      if (first) break;
     }
     if (!first) return no_solution(std::to_string(n) + " impulses: " + reason);
     state = first->state;

@@ -288,7 +288,8 @@ Expected<ConstrainedSolution> solve_constrained(const ConstrainedProblem& proble
                                    std::vector<double>(ev.inequalities, 1e-13));
   opt.set_xtol_rel(1e-13);
   opt.set_ftol_abs(1e-15);
-  opt.set_maxeval(6000);  // degenerate optima (an impulse about to vanish) converge slowly
+  require_in_range(kWhere, "max_evaluations", problem.max_evaluations, 1, true, 1000000, true);
+  opt.set_maxeval(problem.max_evaluations);
   // SLSQP reports "roundoff limited" when its line search stalls, often short of the optimum
   // on degenerate problems (impulses about to merge); a restart from the stall point resets
   // its quasi-Newton matrix.

@@ -53,6 +53,9 @@ struct ConstrainedProblem {
   bool positive = false;       ///< every amplitude >= 0
   Objective objective = Objective::kMinLength;
   std::vector<VibrationLimit> samples;  ///< least squares only (level unused)
+  /// SLSQP's evaluation budget. Degenerate optima (an impulse about to vanish or merge)
+  /// converge slowly and may need thousands; most problems take 20-100.
+  int max_evaluations = 500;
 };
 
 struct ConstrainedSolution {
