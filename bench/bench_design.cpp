@@ -133,6 +133,21 @@ std::vector<Case> negative_limited_cases(bool limited) {
   return c;
 }
 
+std::vector<Case> three_mode_cases() {
+  std::vector<Case> c;
+  for (double r : {1.2, 1.35, 1.5})  // closely spaced: where positive direct solutions exist
+    for (double z : {0.0, 0.05})
+      c.push_back([=] {
+        return quell::shaping::solve_multi_mode_direct({{1.0, z}, {r, z}, {r * r, z}}, 1)
+            .has_value();
+      });
+  return c;
+}
+
+void BM_Design_ThreeModeZvdDirect(benchmark::State& s) {
+  run_grid(s, three_mode_cases());
+}
+
 void BM_Design_Si(benchmark::State& s) {
   run_grid(s, si_cases());
 }
@@ -189,6 +204,7 @@ BENCHMARK(BM_Design_NegZvd_Warm)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Design_NegEi_Warm)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Design_NegEi_Cold)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Design_TwoModeZvdDirect)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Design_ThreeModeZvdDirect)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Design_Si)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_Design_Fs)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_Design_Ls)->Unit(benchmark::kMillisecond);

@@ -352,7 +352,7 @@ void add_shaper_commands(CLI::App& app) {
       ->add_option(
           "--multi", d->multi,
           "several modes: convolve (per-mode shapers convolved) or direct (zv, zvd: all modes "
-          "solved together, two modes)")
+          "solved together: m + 1 or 2m + 1 impulses)")
       ->capture_default_str();
   design->add_option(
       "--lowpass", d->lowpass,

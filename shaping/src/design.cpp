@@ -385,21 +385,21 @@ Expected<Shaper> design(Family family, const std::vector<Mode>& modes, MultiMode
     if (family != Family::kZv && family != Family::kZvd)
       fail_input(kWhere, "multi = direct applies to families zv and zvd, not " +
                              std::string(to_string(family)));
-    if (modes.size() != 2)
-      fail_input(kWhere, "multi = direct solves two modes; " + std::to_string(modes.size()) +
-                             " were given (use convolve)");
     if (spec.fit) {
-      if (family != Family::kZvd)
-        return no_solution("zv direct: no published fit (Eq. 14 is the two-mode zvd fit)");
+      if (family != Family::kZvd || modes.size() != 2)
+        return no_solution(std::string(to_string(family)) + " direct, " +
+                           std::to_string(modes.size()) +
+                           " modes: no published fit (Eq. 14 is the two-mode zvd fit)");
       out.sequence = two_mode_zvd_fit(modes[0], modes[1]);
       out.method = Method::kFit;
     } else {
-      auto solved = solve_two_mode_direct(modes[0], modes[1], family == Family::kZvd ? 1 : 0);
+      auto solved = solve_multi_mode_direct(modes, family == Family::kZvd ? 1 : 0);
       if (!solved)
         return no_solution(std::string(to_string(family)) + " direct: " + solved.error().reason);
       out.sequence = solved->sequence;
-      out.method =
-          modes[0].zeta == 0.0 && modes[1].zeta == 0.0 ? Method::kClosedForm : Method::kSolved;
+      out.method = modes.size() == 2 && modes[0].zeta == 0.0 && modes[1].zeta == 0.0
+                       ? Method::kClosedForm
+                       : Method::kSolved;
     }
   }
   // The combined sequence against every mode.

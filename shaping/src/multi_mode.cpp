@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include "quell/core/units.hpp"
@@ -120,6 +121,107 @@ Expected<MultiModeSolution> solve_two_mode_direct(const Mode& a, const Mode& b, 
     if (residual_vibration(seq, m.frequency_hz, m.zeta) > 1e-9)
       return no_solution("solution leaves vibration at " + format_number(m.frequency_hz) + " Hz");
   return MultiModeSolution{seq, solved->max_equation_error, solved->newton_iterations};
+}
+
+Expected<MultiModeSolution> solve_multi_mode_direct(const std::vector<Mode>& modes,
+                                                    int derivatives) {
+  constexpr const char* kWhere = "shaping::solve_multi_mode_direct";
+  if (modes.size() < 2)
+    fail_input(kWhere, "modes has " + std::to_string(modes.size()) + " mode(s); give at least 2");
+  if (modes.size() == 2) return solve_two_mode_direct(modes[0], modes[1], derivatives);
+  if (derivatives != 0 && derivatives != 1)
+    fail_input(kWhere,
+               "derivatives = " + std::to_string(derivatives) + " must be 0 (ZV) or 1 (ZVD)");
+  std::vector<Mode> sorted = modes;
+  for (std::size_t i = 0; i < sorted.size(); ++i) {
+    require_positive(kWhere, "modes[" + std::to_string(i) + "].frequency_hz",
+                     sorted[i].frequency_hz, "Hz");
+    require_damping(kWhere, "modes[" + std::to_string(i) + "].zeta", sorted[i].zeta);
+  }
+  std::sort(sorted.begin(), sorted.end(),
+            [](const Mode& x, const Mode& y) { return x.frequency_hz < y.frequency_hz; });
+  for (std::size_t i = 1; i < sorted.size(); ++i)
+    if (sorted[i].frequency_hz - sorted[i - 1].frequency_hz <= 1e-9 * sorted[i].frequency_hz)
+      fail_input(kWhere, "two modes have the same frequency (" +
+                             format_number(sorted[i].frequency_hz) + " Hz); give distinct modes");
+  const Mode& lo = sorted.front();
+  const std::size_t m = sorted.size();
+  const std::size_t n = derivatives == 1 ? 2 * m + 1 : m + 1;
+  SquareProblem p;
+  p.impulses = n;
+  p.at_model = ModelCondition::kZero;
+  p.model_derivatives = derivatives;
+  for (std::size_t i = 1; i < m; ++i)
+    p.extra_modes.push_back({sorted[i].frequency_hz / lo.frequency_hz, 0.0, derivatives});
+  double periods = 0.0;
+  for (const Mode& x : sorted) periods += 1.0 / x.frequency_hz;
+  const bool damped =
+      std::any_of(sorted.begin(), sorted.end(), [](const Mode& x) { return x.zeta > 0.0; });
+  // A direct solution is only worth having when it is shorter than the convolved shapers.
+  double convolved = 0.0;
+  for (const Mode& x : sorted)
+    convolved += (derivatives == 1 ? 1.0 : 0.5) * damped_period_s(x.frequency_hz, x.zeta);
+  const auto acceptable = [&](const SquareState& st) {
+    if (!(st.impulses.back().time_s < convolved)) return false;
+    for (std::size_t i = 0; i < st.impulses.size(); ++i) {
+      if (!(st.impulses[i].amplitude > 0.0)) return false;
+      if (i > 0 && !(st.impulses[i].time_s > st.impulses[i - 1].time_s)) return false;
+    }
+    return st.impulses[0].time_s == 0.0;
+  };
+  // Undamped solutions from every start (the system has several isolated solutions; the
+  // shortest with positive amplitudes is wanted).
+  std::vector<SquareSolution> found;
+  for (int k = 0; k <= 34; ++k) {
+    const double length = (0.3 + 0.05 * k) * periods;
+    SquareState start;
+    double binomial = 1.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      start.impulses.push_back({length * static_cast<double>(i) / static_cast<double>(n - 1),
+                                binomial / std::pow(2.0, static_cast<double>(n - 1))});
+      binomial = binomial * static_cast<double>(n - 1 - i) / static_cast<double>(i + 1);
+    }
+    auto und = solve_square(p, lo.frequency_hz, 0.0, start);
+    if (!und || !acceptable(und->state)) continue;
+    found.push_back(*und);
+  }
+  std::sort(found.begin(), found.end(), [](const SquareSolution& x, const SquareSolution& y) {
+    return x.state.impulses.back().time_s < y.state.impulses.back().time_s;
+  });
+  // Shortest first, continued in damping when the modes are damped.
+  std::optional<SquareSolution> best;
+  for (const SquareSolution& und : found) {
+    if (!damped) {
+      best = und;
+      break;
+    }
+    const Homotopy path{[&](double lam) {
+                          SquareProblem q = p;
+                          for (std::size_t i = 1; i < m; ++i)
+                            q.extra_modes[i - 1].zeta = lam * sorted[i].zeta;
+                          return q;
+                        },
+                        [&](double lam) { return lam * lo.zeta; }};
+    auto cont = continue_along(path, lo.frequency_hz, und.state);
+    if (cont && acceptable(cont->state)) {
+      best = *cont;
+      break;
+    }
+  }
+  if (!best)
+    return no_solution("no start led to a direct " + std::to_string(m) +
+                       "-mode solution with positive amplitudes shorter than the convolved "
+                       "shapers (" +
+                       format_number(convolved) + " s); use convolution");
+  ImpulseSequence seq(best->state.impulses);
+  for (const Mode& x : sorted) {
+    if (residual_vibration(seq, x.frequency_hz, x.zeta) > 1e-9)
+      return no_solution("solution leaves vibration at " + format_number(x.frequency_hz) + " Hz");
+    if (derivatives == 1 && vibration_derivative(seq, x.frequency_hz, x.zeta, 1) > 1e-9)
+      return no_solution("solution misses the derivative at " + format_number(x.frequency_hz) +
+                         " Hz");
+  }
+  return MultiModeSolution{seq, best->max_equation_error, best->newton_iterations};
 }
 
 }  // namespace quell::shaping

@@ -231,6 +231,13 @@ TEST(Cli, TwoModesDirectAndConvolved) {
   ASSERT_EQ(c.code, 0) << c.err;
   EXPECT_EQ(json::parse(c.out)["impulses"].size(), 9u);  // two 3-impulse ZVDs convolved (default)
   EXPECT_EQ(quell("shaper design ei --freq 1 --freq 2 --multi direct").code, 2);
+  const CliRun three =
+      quell("shaper design zvd --freq 1 --freq 2.3 --freq 3.7 --zeta 0.02 --multi direct --json");
+  ASSERT_EQ(three.code, 0) << three.err;
+  const json t = json::parse(three.out);
+  EXPECT_EQ(t["impulses"].size(), 7u);
+  EXPECT_EQ(t["method"], "solver");
+  for (const auto& k : t["constraints"]) EXPECT_LE(k["residual"].get<double>(), 1e-9) << k["name"];
   EXPECT_EQ(quell("shaper design zv --freq 1 --freq 2 --zeta 0.1 --zeta 0.1 --zeta 0.1").code, 2);
 }
 

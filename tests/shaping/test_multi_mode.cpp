@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "quell/shaping/analysis.hpp"
+#include "quell/shaping/closed_form.hpp"
 #include "quell/shaping/design.hpp"
 #include "quell/shaping/multi_mode.hpp"
 
@@ -114,9 +115,38 @@ TEST(MultiModeDesign, ConvolveAndDirectThroughDesign) {
   EXPECT_THROW((void)design(Family::kEi, {{1.0, 0.0}, {2.0, 0.0}}, MultiMode::kDirect, sp),
                std::invalid_argument);
   EXPECT_THROW(
-      (void)design(Family::kZv, {{1.0, 0.0}, {2.0, 0.0}, {3.0, 0.0}}, MultiMode::kDirect, sp),
-      std::invalid_argument);
+      (void)design(Family::kZv, {{1.0, 0.0}, {2.0, 0.0}, {2.0, 0.1}}, MultiMode::kDirect, sp),
+      std::invalid_argument);  // two modes at one frequency
   EXPECT_THROW((void)design(Family::kZv, std::vector<Mode>{}, MultiMode::kConvolve, sp),
                std::invalid_argument);
   EXPECT_THROW(parse_multi_mode("both"), std::invalid_argument);
+}
+
+TEST(MultiModeDirect, ThreeAndFourModesSolvedTogetherAreShorterThanConvolution) {
+  // 2m + 1 impulses meet zero vibration and zero derivative at every mode (independent check:
+  // analysis), with positive amplitudes, and are shorter than the convolved ZVDs.
+  const std::vector<std::vector<Mode>> cases{{{1.0, 0.0}, {2.3, 0.0}, {3.7, 0.0}},
+                                             {{1.0, 0.05}, {2.3, 0.02}, {3.7, 0.01}},
+                                             {{2.0, 0.03}, {2.9, 0.03}, {4.1, 0.02}, {6.0, 0.01}}};
+  for (const auto& modes : cases) {
+    for (const int d : {0, 1}) {
+      auto sol = solve_multi_mode_direct(modes, d);
+      ASSERT_TRUE(sol.has_value()) << sol.error().reason;
+      EXPECT_EQ(sol->sequence.size(), d == 1 ? 2 * modes.size() + 1 : modes.size() + 1);
+      double conv = 0.0;
+      for (const Mode& m : modes) {
+        EXPECT_LE(residual_vibration(sol->sequence, m.frequency_hz, m.zeta), 1e-9);
+        if (d == 1) EXPECT_LE(vibration_derivative(sol->sequence, m.frequency_hz, m.zeta, 1), 1e-9);
+        conv += d == 1 ? zvd(m.frequency_hz, m.zeta).duration_s()
+                       : zv(m.frequency_hz, m.zeta).duration_s();
+      }
+      for (const auto& i : sol->sequence.impulses()) EXPECT_GT(i.amplitude, 0.0);
+      EXPECT_NEAR(sol->sequence.gain(), 1.0, 1e-12);
+      EXPECT_LT(sol->sequence.duration_s(), conv);
+    }
+  }
+  // Two modes: the same as the two-mode solver (the report's symmetric sequence).
+  auto two = solve_multi_mode_direct({{1.0, 0.0}, {2.25, 0.0}}, 1);
+  ASSERT_TRUE(two.has_value());
+  EXPECT_NEAR(two->sequence.duration_s(), 4.0 / 3.25, 1e-12);
 }

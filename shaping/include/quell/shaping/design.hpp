@@ -115,7 +115,7 @@ Expected<Shaper> design(Family family, const ShaperSpec& spec);
 /// How a shaper for several modes is made.
 enum class MultiMode {
   kConvolve,  ///< one shaper per mode (same family and options), convolved, equal times merged
-  kDirect,    ///< all modes' constraints solved together (families zv, zvd; two modes)
+  kDirect,    ///< all modes' constraints solved together (families zv, zvd; any number)
 };
 /// "convolve" or "direct"; throws std::invalid_argument otherwise.
 MultiMode parse_multi_mode(std::string_view name);
@@ -123,8 +123,9 @@ MultiMode parse_multi_mode(std::string_view name);
 /// A shaper for every mode in `modes` (spec.mode is ignored; spec's other options apply to
 /// each). One mode is the same as design(). kDirect: zv gives the three-impulse and zvd the
 /// five-impulse two-mode sequence (report Eqs. 10-16), solved exactly for any damping.
-/// Throws std::invalid_argument for bad input (no modes, bad mode, kDirect with another family
-/// or more than two modes); no solution when a mode's design or the direct solution fails.
+/// With more than two modes kDirect gives m + 1 (zv) or 2m + 1 (zvd) impulses
+/// (solve_multi_mode_direct). Throws std::invalid_argument for bad input (no modes, bad mode,
+/// kDirect with another family); no solution when a mode's design or the direct solution fails.
 Expected<Shaper> design(Family family, const std::vector<Mode>& modes, MultiMode multi,
                         const ShaperSpec& spec);
 

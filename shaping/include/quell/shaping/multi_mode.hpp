@@ -39,4 +39,14 @@ struct MultiModeSolution {
 /// impulse is refused (no solution), as for r > 3 with ZVD constraints.
 Expected<MultiModeSolution> solve_two_mode_direct(const Mode& a, const Mode& b, int derivatives);
 
+/// Direct solution for any number m >= 2 of distinct modes: m + 1 impulses (ZV-type) or
+/// 2m + 1 (ZVD-type), a square system. Two modes use solve_two_mode_direct. For more, Newton
+/// starts from evenly spaced binomial sequences of lengths 0.3..2 times the sum of the modes'
+/// periods (35 starts, undamped; then continued in damping, shortest first); the shortest
+/// solution found with positive amplitudes is returned (the system has several isolated
+/// solutions; the search is not a proof of the shortest). No solution when no start leads to
+/// one. Milliseconds, not microseconds: most starts fail (bench BM_Design_ThreeModeZvdDirect).
+Expected<MultiModeSolution> solve_multi_mode_direct(const std::vector<Mode>& modes,
+                                                    int derivatives);
+
 }  // namespace quell::shaping
