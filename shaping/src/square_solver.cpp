@@ -30,7 +30,12 @@ struct Layout {
              : 2;
     for (const ExtraModeZero& m : p->extra_modes)
       e += 2 * (1 + static_cast<std::size_t>(m.derivatives));
-    return e + 2 * p->free_zeros + 2 * p->free_humps;
+    return e + 2 * p->free_zeros + 2 * p->free_humps + rigid_equations();
+  }
+  [[nodiscard]] std::size_t rigid_equations() const {
+    return p->rigid_body == RigidBody::kRestToRest         ? 2
+           : p->rigid_body == RigidBody::kConstantVelocity ? 1
+                                                           : 0;
   }
   double amp(const Eigen::VectorXd& z, std::size_t i) const {
     return free_amps ? z(static_cast<Eigen::Index>(i)) : p->fixed_amplitudes[i];
@@ -115,6 +120,20 @@ Eigen::VectorXd residuals(const Eigen::VectorXd& z, const Layout& L, double zeta
     zero_at(z(static_cast<Eigen::Index>(L.zero_offset() + j)));
   for (std::size_t j = 0; j < p.free_humps; ++j)
     hump_at(z(static_cast<Eigen::Index>(L.hump_offset() + j)));
+  if (p.rigid_body != RigidBody::kNone) {
+    double first = 0, second = 0;  // sum A_i tau_i, sum A_i tau_i^2
+    for (std::size_t i = 0; i < L.n; ++i) {
+      const double a = L.amp(z, i), tau = L.tau(z, i);
+      first += a * tau;
+      second += a * tau * tau;
+    }
+    if (p.rigid_body == RigidBody::kRestToRest) {
+      f(k++) = first / std::sqrt(2.0 * p.rigid_distance);
+      f(k++) = second / (2.0 * p.rigid_distance) - 1.0;
+    } else {
+      f(k++) = -first / p.rigid_velocity - 1.0;
+    }
+  }
   return f;
 }
 
@@ -240,6 +259,24 @@ Eigen::MatrixXd jacobian(const Eigen::VectorXd& z, const Layout& L, double zeta)
     const auto c = static_cast<Eigen::Index>(L.hump_offset() + j);
     hump_at(z(c), c);
   }
+  // Rigid-body rows: d(sum A_i tau_i^k) = tau_i^k dA_i + k A_i tau_i^(k-1) dtau_i.
+  if (p.rigid_body != RigidBody::kNone) {
+    const bool rest = p.rigid_body == RigidBody::kRestToRest;
+    const double s1 = rest ? 1.0 / std::sqrt(2.0 * p.rigid_distance) : -1.0 / p.rigid_velocity;
+    const double s2 = 1.0 / (2.0 * p.rigid_distance);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double a = L.amp(z, i), tau = L.tau(z, i);
+      if (L.free_amps) {
+        jac(k, amp_col(i)) = s1 * tau;
+        if (rest) jac(k + 1, amp_col(i)) = s2 * tau * tau;
+      }
+      if (i > 0) {
+        jac(k, tau_col(i)) = s1 * a;
+        if (rest) jac(k + 1, tau_col(i)) = s2 * 2.0 * a * tau;
+      }
+    }
+    k += rest ? 2 : 1;
+  }
   return jac;
 }
 
@@ -315,6 +352,10 @@ void check_square(const SquareProblem& p) {
   if (p.model_derivatives < 0 || p.model_derivatives > 4)
     fail_input(kWhere,
                "model_derivatives = " + std::to_string(p.model_derivatives) + " must be in [0, 4]");
+  if (p.rigid_body == RigidBody::kRestToRest)
+    require_positive(kWhere, "rigid_distance", p.rigid_distance);
+  if (p.rigid_body == RigidBody::kConstantVelocity)
+    require_positive(kWhere, "rigid_velocity", p.rigid_velocity);
   const Layout L = layout_of(p);
   if (L.unknowns() != L.equations())
     fail_input(kWhere, "the problem has " + std::to_string(L.equations()) + " equations for " +

@@ -3,10 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "quell/shaping/cap.hpp"
 #include "quell/shaping/hump_ei.hpp"
 #include "quell/shaping/multi_mode.hpp"
 #include "quell/shaping/negative.hpp"
@@ -162,4 +165,76 @@ TEST(SquareJacobian, ContinuationInZetaStillConverges) {
   const auto solved = continue_in_zeta(p, 1.0, 0.0, 0.3, s0);
   ASSERT_TRUE(solved) << solved.error().reason;
   EXPECT_LT(solved->max_equation_error, 1e-12);
+}
+
+TEST(SquareJacobian, RigidBodyRowsOfConstantAmplitudeShapers) {
+  // CAP shapers: fixed amplitudes [1, -2, 2, ..., 1] (or the constant-velocity patterns) with
+  // the rigid-body rows (rest to rest: final velocity and distance; constant velocity: final
+  // velocity), on their own and with a zero derivative, a hump and free zeros and humps.
+  struct Case {
+    CapFamily family;
+    CapMotion motion;
+    CapPulses pulses;
+    int humps;
+    double parameter;
+    double perturbation = 2e-3;  // smaller where the solution is ill-conditioned
+  };
+  const std::vector<Case> cases{
+      {CapFamily::kZv, CapMotion::kRestToRest, CapPulses::kOnOff, 1, 4.0},
+      {CapFamily::kZv, CapMotion::kRestToRest, CapPulses::kOnOff, 1, 40.0,
+       1e-4},  // pulse 0.005 t_n
+      {CapFamily::kZvd, CapMotion::kRestToRest, CapPulses::kOnOff, 1, 0.3},
+      {CapFamily::kEi, CapMotion::kRestToRest, CapPulses::kOnOff, 1, 4.0},
+      {CapFamily::kEi, CapMotion::kRestToRest, CapPulses::kOnOff, 2, 2.0, 1e-4},
+      {CapFamily::kEi, CapMotion::kRestToRest, CapPulses::kOnOff, 3, 4.0, 1e-4},
+      {CapFamily::kZv, CapMotion::kConstantVelocity, CapPulses::kBangBang, 1, 2.0},
+      {CapFamily::kZvd, CapMotion::kConstantVelocity, CapPulses::kOnOff, 1, 3.0},
+      {CapFamily::kEi, CapMotion::kConstantVelocity, CapPulses::kBangBang, 1, 1.0},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(std::string(to_string(c.family)) + " humps " + std::to_string(c.humps) +
+                 (c.motion == CapMotion::kRestToRest ? " rest d " : " cv v ") +
+                 std::to_string(c.parameter));
+    CapSpec spec;
+    spec.family = c.family;
+    spec.motion = c.motion;
+    spec.pulses = c.pulses;
+    spec.humps = c.humps;
+    spec.frequency_hz = 0.7;
+    spec.total_mass_kg = 3.0;
+    spec.force_limit_n = 2.0;
+    const double w = 2 * 3.141592653589793 * spec.frequency_hz;
+    spec.distance_m = c.parameter * spec.force_limit_n / (spec.total_mass_kg * w * w);
+    spec.velocity_m_s = c.parameter * spec.force_limit_n / (spec.total_mass_kg * w);
+    const auto ref = design_cap(spec);
+    ASSERT_TRUE(ref) << ref.error().reason;
+    SquareProblem p;
+    p.fixed_amplitudes = cap_amplitudes(c.family, c.motion, c.pulses, c.humps);
+    p.impulses = p.fixed_amplitudes.size();
+    p.rigid_body =
+        c.motion == CapMotion::kRestToRest ? RigidBody::kRestToRest : RigidBody::kConstantVelocity;
+    p.rigid_distance = p.rigid_velocity = c.parameter;
+    p.model_derivatives = c.family == CapFamily::kZvd ? 1 : 0;
+    p.vtol = spec.vtol;
+    if (c.family == CapFamily::kEi) {
+      p.at_model = c.humps % 2 == 1 ? ModelCondition::kHump : ModelCondition::kZero;
+      p.free_zeros = ref->zero_ratios.size();
+      p.free_humps = ref->hump_ratios.size();
+    }
+    expect_fast_convergence(p, spec.frequency_hz, 0.0,
+                            {ref->switches, ref->zero_ratios, ref->hump_ratios}, c.perturbation);
+  }
+}
+
+TEST(SquareJacobian, RigidBodyParametersAreValidated) {
+  SquareProblem p;
+  p.fixed_amplitudes = {1, -2, 2, -2, 1};
+  p.impulses = 5;
+  p.rigid_body = RigidBody::kRestToRest;
+  p.rigid_distance = 0.0;
+  EXPECT_THROW(check_square(p), std::invalid_argument);
+  p.rigid_distance = 4.0;
+  EXPECT_NO_THROW(check_square(p));
+  p.rigid_body = RigidBody::kConstantVelocity;  // 3 equations for 4 unknowns
+  EXPECT_THROW(check_square(p), std::invalid_argument);
 }

@@ -12,6 +12,9 @@
 ///     derivatives of the vibration vector (sum A_i tau_i^k exp(...) = 0, k = 1..), or a hump
 ///     (C^2 + S^2 = V^2 and d(C^2 + S^2)/dr = 0);
 ///   at each free zero: C = S = 0; at each free hump: C^2 + S^2 = V^2, d/dr = 0.
+///   rigid body (constant-amplitude shapers, after all the above; see RigidBody):
+///     rest to rest: sum A_i tau_i / sqrt(2 d) = 0 and sum A_i tau_i^2 / (2 d) - 1 = 0;
+///     constant velocity: -sum A_i tau_i / v - 1 = 0.
 /// Unknowns: free amplitudes, tau_2..tau_n (tau_1 = 0), zero ratios, hump ratios.
 
 #include <cstddef>
@@ -41,6 +44,19 @@ struct ExtraModeZero {
   int derivatives = 0;
 };
 
+/// Rigid-body equations of constant-amplitude (bang-bang) shapers: the amplitudes are the
+/// force switches of a force limited to +-u_max acting on a body of total mass M, so the
+/// rigid-body velocity after the last switch is -(u_max / M) sum A_i t_i and (when the
+/// amplitudes sum to zero and that velocity is zero) the distance moved is
+/// (u_max / (2 M)) sum A_i t_i^2 (report Eq. 3). With tau = w_m t these become the
+/// non-dimensional conditions in the file comment, with d = M w_m^2 x_d / u_max and
+/// v = M w_m v_final / u_max.
+enum class RigidBody {
+  kNone,              ///< no rigid-body equations (every shaper but the CAP ones)
+  kRestToRest,        ///< two equations: final velocity zero, distance d (rigid_distance)
+  kConstantVelocity,  ///< one equation: final velocity v (rigid_velocity)
+};
+
 struct SquareProblem {
   std::size_t impulses = 3;
   /// Fixed amplitudes (size == impulses), or empty for free amplitudes with unity gain.
@@ -51,6 +67,9 @@ struct SquareProblem {
   std::size_t free_zeros = 0;
   std::size_t free_humps = 0;
   std::vector<ExtraModeZero> extra_modes;  ///< multi-mode direct solutions
+  RigidBody rigid_body = RigidBody::kNone;
+  double rigid_distance = 1.0;  ///< d = M w_m^2 x_d / u_max (> 0), with kRestToRest
+  double rigid_velocity = 1.0;  ///< v = M w_m v_final / u_max (> 0), with kConstantVelocity
 };
 
 /// A point of the unknown space in physical units.
