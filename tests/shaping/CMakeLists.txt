@@ -3,3 +3,4 @@ quell_add_test(test_shaping
           test_apply.cpp test_negative.cpp test_multi_mode.cpp test_lowpass.cpp
           test_square_jacobian.cpp
   LIBS quell::shaping)
+quell_add_test(test_cap SOURCES test_cap.cpp LIBS quell::shaping quell::dynamics)
