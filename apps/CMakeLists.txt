@@ -4,3 +4,4 @@ add_executable(quell
 target_link_libraries(quell PRIVATE quell::io quell::evaluation quell::profiles quell::shaping
                                     CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(quell PRIVATE -Wall -Wextra)
+target_sources(quell PRIVATE quell/cmd_cap.cpp)
