@@ -3,3 +3,4 @@ add_executable(quell_bench bench_main.cpp bench_shaping.cpp bench_design.cpp ben
 target_link_libraries(quell_bench PRIVATE quell::shaping quell::dynamics quell::evaluation quell::geometry
                                           benchmark::benchmark Eigen3::Eigen)
 target_compile_options(quell_bench PRIVATE -Wall -Wextra)
+target_sources(quell_bench PRIVATE bench_cap.cpp)

@@ -468,6 +468,7 @@ Expected<CapShaper> design_cap(const CapSpec& spec, SolverStart start_from) {
   const SquareProblem p = problem_of(spec);
   const double par = cap_parameter(spec);
   std::string why;
+  const std::optional<Reference> pub = published(spec, p);
   if (start_from == SolverStart::kWarm) {
     std::optional<Start> direct;
     std::string label = "closed-form";
@@ -476,7 +477,11 @@ Expected<CapShaper> design_cap(const CapSpec& spec, SolverStart start_from) {
     } else if (!rest(spec) && spec.family == CapFamily::kZv && spec.pulses == CapPulses::kOnOff &&
                par < kTwoPi) {
       direct = Start{zv_cv_on_off_closed_form(par), {}, {}};
-    } else if (auto pub = published(spec, p)) {
+    } else if (pub && (spec.family != CapFamily::kEi ||
+                       std::abs(std::log(p.rigid_distance / pub->param)) <= std::log(2.0))) {
+      // Newton straight from the published times. For EI only within a factor 2 of the
+      // published distance: measured, it converges there and fails (costing more than the
+      // continuation) at x_d = 0.05, 2.5 and 4 on the benchmark plant.
       direct = pub->start;
       label = "published";
     }
@@ -487,7 +492,7 @@ Expected<CapShaper> design_cap(const CapSpec& spec, SolverStart start_from) {
     }
   }
   auto note = [&why](const std::string& reason) { why += (why.empty() ? "" : "; ") + reason; };
-  const bool has_published = published(spec, p).has_value();
+  const bool has_published = pub.has_value();
   if (!has_published) {
     // No published data: the shortest root of the search at the request itself.
     auto got = search(spec);
@@ -495,7 +500,7 @@ Expected<CapShaper> design_cap(const CapSpec& spec, SolverStart start_from) {
     note(got.error().reason);
   }
   // Continuation from the published solution, or from the search's at the benchmark.
-  if (auto ref = reference(spec, p)) {
+  if (auto ref = has_published ? pub : reference(spec, p)) {
     auto got = continue_from(spec, p, *ref);
     if (got) return got;
     note(got.error().reason);
