@@ -147,13 +147,13 @@ void run_cap(const CapArgs& a) {
       {"residual_vibration_m", ring_m},
       {"residual_vibration", ring},
       {"predicted_residual_vibration", shaping::cap_residual(s.switches, spec.frequency_hz)}};
-  if (band) {
-    doc["insensitivity"] = {
-        {"level", band->level}, {"low", band->low}, {"high", band->high}, {"width", band->width}};
-  } else {
-    doc["insensitivity"] = nullptr;
-    doc["insensitivity_reason"] = band.error().reason;
-  }
+  // The 5% band around the flexible mode (edges / w), or why there is none.
+  nlohmann::ordered_json ins{{"level", 0.05}};
+  ins["low"] = band ? nlohmann::ordered_json(band->low) : nullptr;
+  ins["high"] = band ? nlohmann::ordered_json(band->high) : nullptr;
+  ins["width"] = band ? nlohmann::ordered_json(band->width) : nullptr;
+  if (!band) ins["reason"] = band.error().reason;
+  doc["insensitivity"] = ins;
   if (a.json) {
     print_json(doc);
     return;
