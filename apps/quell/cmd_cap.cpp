@@ -32,6 +32,8 @@ struct CapArgs {
   bool json = false;
   std::optional<std::string> csv;
   std::optional<double> csv_dt;
+  double level = 0.05;
+  std::optional<double> sim_k;
 };
 
 void run_cap(const CapArgs& a) {
@@ -40,6 +42,8 @@ void run_cap(const CapArgs& a) {
   require_positive(kWhere, "--k", a.k, "N/m");
   require_positive(kWhere, "--umax", a.umax, "N");
   require_in_range(kWhere, "--vtol", a.vtol, 0.0, false, 1.0, false);
+  require_in_range(kWhere, "--level", a.level, 0.0, false, 1.0, false);
+  if (a.sim_k) require_positive(kWhere, "--sim-k", *a.sim_k, "N/m");
   if (a.distance) require_positive(kWhere, "--distance", *a.distance, "m");
   if (a.velocity) require_positive(kWhere, "--velocity", *a.velocity, "m/s");
   if (a.humps && (*a.humps < 1 || *a.humps > shaping::kMaxCapHumps))
@@ -78,19 +82,21 @@ void run_cap(const CapArgs& a) {
     level += sw.amplitude;
     force.switches.push_back({sw.time_s, std::abs(level) < 1e-12 ? 0.0 : level * a.umax});
   }
-  const dynamics::TwoMassState end = dynamics::simulate_to(model, force, s.move_time_s);
-  const double mt = model.total_mass_kg();
-  const double xc = (model.m1_kg * end.x1_m + model.m2_kg * end.x2_m) / mt;
-  const double vc = (model.m1_kg * end.v1_m_s + model.m2_kg * end.v2_m_s) / mt;
-  const double ring_m = dynamics::stretch_amplitude_m(model, end, 0.0);
-  const double ring = ring_m / model.step_vibration_m(a.umax);
-  const auto band = shaping::cap_insensitivity(s, 0.05);
+  // Simulated on the model, or with --sim-k on a plant whose spring differs (FIG. 28).
+  const dynamics::TwoMassModel plant{a.m1, a.m2, a.sim_k.value_or(a.k)};
+  const dynamics::TwoMassState end = dynamics::simulate_to(plant, force, s.move_time_s);
+  const double mt = plant.total_mass_kg();
+  const double xc = (plant.m1_kg * end.x1_m + plant.m2_kg * end.x2_m) / mt;
+  const double vc = (plant.m1_kg * end.v1_m_s + plant.m2_kg * end.v2_m_s) / mt;
+  const double ring_m = dynamics::stretch_amplitude_m(plant, end, 0.0);
+  const double ring = ring_m / plant.step_vibration_m(a.umax);
+  const auto band = shaping::cap_insensitivity(s, a.level);
 
   if (a.csv) {
-    const double t_end = s.move_time_s + 2.0 / model.flexible_frequency_hz();
+    const double t_end = s.move_time_s + 2.0 / plant.flexible_frequency_hz();
     const double dt = a.csv_dt.value_or(t_end / 2000.0);
     require_positive(kWhere, "--csv-dt", dt, "s");
-    const auto r = dynamics::simulate_two_mass(model, force, t_end, dt);
+    const auto r = dynamics::simulate_two_mass(plant, force, t_end, dt);
     io::write_csv(*a.csv, {"t_s", "force_n", "x1_m", "x2_m", "v1_m_s", "v2_m_s"},
                   {r.t_s, r.force_n, r.x1_m, r.x2_m, r.v1_m_s, r.v2_m_s});
   }
@@ -136,19 +142,20 @@ void run_cap(const CapArgs& a) {
   doc["newton_iterations"] = s.newton_iterations;
   doc["constraints"] = checks;
   doc["max_constraint_residual"] = worst;
-  doc["simulation"] = {
-      {"time_s", s.move_time_s},
-      {"x1_m", end.x1_m},
-      {"x2_m", end.x2_m},
-      {"v1_m_s", end.v1_m_s},
-      {"v2_m_s", end.v2_m_s},
-      {"centre_of_mass_m", xc},
-      {"centre_of_mass_velocity_m_s", vc},
-      {"residual_vibration_m", ring_m},
-      {"residual_vibration", ring},
-      {"predicted_residual_vibration", shaping::cap_residual(s.switches, spec.frequency_hz)}};
-  // The 5% band around the flexible mode (edges / w), or why there is none.
-  nlohmann::ordered_json ins{{"level", 0.05}};
+  doc["simulation"] = {{"k_n_per_m", plant.k_n_per_m},
+                       {"time_s", s.move_time_s},
+                       {"x1_m", end.x1_m},
+                       {"x2_m", end.x2_m},
+                       {"v1_m_s", end.v1_m_s},
+                       {"v2_m_s", end.v2_m_s},
+                       {"centre_of_mass_m", xc},
+                       {"centre_of_mass_velocity_m_s", vc},
+                       {"residual_vibration_m", ring_m},
+                       {"residual_vibration", ring},
+                       {"predicted_residual_vibration",
+                        shaping::cap_residual(s.switches, plant.flexible_frequency_hz())}};
+  // The band at --level around the flexible mode (edges / w), or why there is none.
+  nlohmann::ordered_json ins{{"level", a.level}};
   ins["low"] = band ? nlohmann::ordered_json(band->low) : nullptr;
   ins["high"] = band ? nlohmann::ordered_json(band->high) : nullptr;
   ins["width"] = band ? nlohmann::ordered_json(band->width) : nullptr;
@@ -171,7 +178,9 @@ void run_cap(const CapArgs& a) {
   std::cout << "simulated: x1 " << format_number(end.x1_m) << " m, x2 " << format_number(end.x2_m)
             << " m, velocity " << format_number(vc) << " m/s, residual vibration "
             << format_number(ring) << " of a step's\n";
-  if (band) std::cout << "insensitivity at 0.05: " << format_number(band->width) << '\n';
+  if (band)
+    std::cout << "insensitivity at " << format_number(a.level) << ": " << format_number(band->width)
+              << '\n';
   std::cout << "largest constraint residual " << format_number(worst) << '\n';
 }
 
@@ -199,6 +208,11 @@ void add_cap_command(CLI::App& app) {
   cap->add_option("--csv", a->csv,
                   "write the simulated response (t_s,force_n,x1_m,x2_m,v1_m_s,v2_m_s) to FILE");
   cap->add_option("--csv-dt", a->csv_dt, "sample spacing of --csv, s (default 1/2000 of its span)");
+  cap->add_option("--level", a->level, "vibration level of the reported insensitivity (0..1)")
+      ->capture_default_str();
+  cap->add_option("--sim-k", a->sim_k,
+                  "simulate on a plant with this spring stiffness instead of --k, N/m "
+                  "(robustness to a modelling error, as in the report's FIG. 28)");
   cap->callback([a] { run_cap(*a); });
 }
 

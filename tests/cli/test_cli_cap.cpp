@@ -1,5 +1,6 @@
 // `quell shaper cap`: constant-amplitude shapers for the two-mass model, end to end.
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -175,4 +176,36 @@ TEST(CliCap, NoSolutionExitsOneWithTheReason) {
   EXPECT_EQ(r.code, 1);
   EXPECT_THAT(r.err, HasSubstr("no solution: ei CAP shaper for parameter"));
   EXPECT_TRUE(r.out.empty());
+}
+
+TEST(CliCap, SimKReproducesFig28Envelope) {
+  // FIG. 28: the k = 1 ZVD and EI shapers on plants with k = 1.0 .. 0.7. The simulation on the
+  // mistuned plant agrees with the vibration vector at its frequency, and EI's worst residual
+  // (k = 0.7) is 24.9% below ZVD's (the report says 32%; docs/cap.md).
+  double worst_zvd = 0, worst_ei = 0;
+  for (const char* k : {"1", "0.9", "0.8", "0.7"}) {
+    for (const char* f : {"zvd", "ei"}) {
+      const json d = run_json(std::string("shaper cap ") + f + kBenchmark + " --sim-k " + k);
+      const json& s = d["simulation"];
+      EXPECT_EQ(s["k_n_per_m"].get<double>(), std::stod(k));
+      EXPECT_NEAR(s["residual_vibration"].get<double>(),
+                  s["predicted_residual_vibration"].get<double>(), 1e-12);
+      EXPECT_NEAR(s["centre_of_mass_m"].get<double>(), 1.0, 1e-9);  // rigid body unaffected
+      double& worst = std::string(f) == "ei" ? worst_ei : worst_zvd;
+      worst = std::max(worst, 0.5 * s["residual_vibration_m"].get<double>());  // x2's share
+    }
+  }
+  EXPECT_NEAR(worst_zvd, 0.0604, 1e-4);
+  EXPECT_NEAR(worst_ei, 0.0454, 1e-4);
+}
+
+TEST(CliCap, LevelSetsTheInsensitivityBand) {
+  // V = 10% EI: no band at 5% (the mode itself rings at 10%), one at 15%.
+  const json at5 = run_json("shaper cap ei --vtol 0.1" + kBenchmark);
+  expect_all_constraints_met(at5);
+  EXPECT_TRUE(at5["insensitivity"]["width"].is_null());
+  EXPECT_THAT(at5["insensitivity"]["reason"].get<std::string>(), HasSubstr("above the level"));
+  const json at15 = run_json("shaper cap ei --vtol 0.1 --level 0.15" + kBenchmark);
+  EXPECT_GT(at15["insensitivity"]["width"].get<double>(), 0.2118);
+  EXPECT_EQ(at15["insensitivity"]["level"].get<double>(), 0.15);
 }
