@@ -426,3 +426,31 @@ TEST(Cap, RejectsBadInputNamingTheParameter) {
   EXPECT_EQ(cap_amplitudes(CapFamily::kZv, CapMotion::kConstantVelocity, CapPulses::kBangBang),
             (std::vector<double>{1, -2, 2, -1}));
 }
+
+// EI for other vibration limits (continued in V from the published V = 5% shaper or solved
+// straight from it): vibration V at the mode, zeros either side, band at level V widening
+// with V.
+TEST(Cap, EiOtherVibrationLimits) {
+  double previous = 0;
+  for (double v : {0.02, 0.05, 0.1, 0.2}) {
+    SCOPED_TRACE("V " + std::to_string(v));
+    CapSpec spec = benchmark(CapFamily::kEi);
+    spec.vtol = v;
+    for (SolverStart start : {SolverStart::kWarm, SolverStart::kCold}) {
+      const auto s = design_cap(spec, start);
+      ASSERT_TRUE(s) << s.error().reason;
+      EXPECT_LE(max_residual(*s), 1e-9);
+      EXPECT_NEAR(cap_residual(s->switches, spec.frequency_hz), v, 1e-12);
+      EXPECT_NEAR(simulate(dynamics::TwoMassModel{}, *s).residual, v, 1e-9);
+      const auto band = cap_insensitivity(*s, v);
+      ASSERT_TRUE(band) << band.error().reason;
+      EXPECT_GT(band->width, previous);
+      if (start == SolverStart::kCold) previous = band->width;
+    }
+  }
+  // Below the mode's own vibration there is no band, and the reason says so.
+  const auto s = design_cap(benchmark(CapFamily::kEi));
+  const auto none = cap_insensitivity(*s, 0.04);
+  ASSERT_FALSE(none);
+  EXPECT_THAT(none.error().reason, HasSubstr("above the level 0.04"));
+}
