@@ -63,7 +63,7 @@ TEST(CliCap, ZvJsonReproducesTheReportAndItsSimulation) {
   EXPECT_NEAR(sim["v2_m_s"].get<double>(), 0.0, 1e-9);
   EXPECT_LT(sim["residual_vibration"].get<double>(), 1e-9);
   // Table 6 prints 0.0191; solved exactly the band is 0.99044 to 1.00927 (docs/cap.md).
-  EXPECT_NEAR(d["insensitivity"]["width"].get<double>(), 0.018834, 2e-6);
+  EXPECT_NEAR(d["insensitivity"]["width"].get<double>(), 0.018832, 1e-6);
 }
 
 TEST(CliCap, EiRingsAtTheDesignedFivePercent) {

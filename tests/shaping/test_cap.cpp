@@ -137,7 +137,7 @@ TEST(Cap, EiRestToRestReproducesTheReport) {
 }
 
 // Table 6, 5% insensitivity of the constant-magnitude shapers: report 0.0191, 0.1505, 0.2118.
-//   ZV:  0.018834 (0.99044 to 1.00927); the report's band 0.9903 to 1.0094 is wider at both
+//   ZV:  0.018832 (0.99044 to 1.00927); the report's band 0.9903 to 1.0094 is wider at both
 //        edges by 1.4e-4, and the published times give the same 0.01884: not reproduced.
 //   ZVD: 0.15094 (0.91931 to 1.07025) for the exact shaper; the report's 0.1505
 //        (0.9195 to 1.0700) is what its times rounded to 4 decimals give (0.15048).
@@ -150,7 +150,7 @@ TEST(Cap, Table6Insensitivity) {
   };
   const InsensitivityBand zv = band(CapFamily::kZv), zvd = band(CapFamily::kZvd),
                           ei = band(CapFamily::kEi);
-  EXPECT_NEAR(zv.width, 0.018834, 2e-6);
+  EXPECT_NEAR(zv.width, 0.018832, 1e-6);
   EXPECT_NEAR(zv.width, 0.0191, 3e-4);  // the report's value, 1.4% wider
   EXPECT_NEAR(zvd.width, 0.15094, 1e-5);
   EXPECT_NEAR(ei.width, 0.2118, 1e-4);
@@ -358,7 +358,7 @@ TEST(Cap, MultiHumpEi) {
 // FIG. 28: ZVD and EI shapers for k = 1 run on plants with k = 1.0, 0.9, 0.8, 0.7. The report
 // says the EI envelope on the residual vibration is 32% lower; simulated, the largest residual
 // (at k = 0.7) is 24.9% lower (0.0454 m vs 0.0604 m for x2). The sensitivity curves cross at
-// 0.9456 w and 1.0500 w (report: ZVD better only from 0.945 w to 1.050 w).
+// 0.9450 w and 1.0500 w (report: ZVD better only from 0.945 w to 1.050 w).
 TEST(Cap, Fig28EnvelopeEiVersusZvd) {
   const auto zvd = design_cap(benchmark(CapFamily::kZvd));
   const auto ei = design_cap(benchmark(CapFamily::kEi));
@@ -389,8 +389,8 @@ TEST(Cap, Fig28EnvelopeEiVersusZvd) {
     }
     return lo;
   };
-  EXPECT_NEAR(cross(0.90, 0.99), 0.945, 1e-3);
-  EXPECT_NEAR(cross(1.01, 1.08), 1.050, 1e-3);
+  EXPECT_NEAR(cross(0.90, 0.99), 0.945, 1e-4);
+  EXPECT_NEAR(cross(1.01, 1.08), 1.050, 1e-4);
 }
 
 TEST(Cap, RejectsBadInputNamingTheParameter) {
