@@ -4,6 +4,7 @@
 #include <cmath>
 #include <complex>
 #include <optional>
+#include <random>
 #include <string>
 
 #include "quell/core/units.hpp"
@@ -362,6 +363,19 @@ Expected<CapShaper> search(const CapSpec& spec) {
       for (std::size_t i = 1; i < n; ++i) tau.push_back(tau.back() + (i % 2 == 1 ? a : b));
       starts.push_back(std::move(tau));
     }
+  }
+  // Seeded random switch times over the same lengths: beyond the end of a symmetric branch
+  // the shortest roots are asymmetric (rest-to-rest ZVD past d = 4 pi^2), which the regular
+  // patterns above miss.
+  std::mt19937 rng(20261214);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int k = 0; k < 300; ++k) {
+    const double len = base + extra * unit(rng);
+    std::vector<double> tau(n);
+    for (std::size_t i = 1; i + 1 < n; ++i) tau[i] = len * unit(rng);
+    tau[n - 1] = len;
+    std::sort(tau.begin(), tau.end());
+    starts.push_back(std::move(tau));
   }
   std::optional<CapShaper> best;
   std::string last = "no start converged";

@@ -170,9 +170,9 @@ TEST(CliCap, BadInputExitsTwoNamingTheOption) {
 }
 
 TEST(CliCap, NoSolutionExitsOneWithTheReason) {
-  // Constant-velocity EI at v = M w v_final / u_max = 12: no verified shaper is found (the
-  // search's roots break the band check), documented in docs/cap.md.
-  const CliRun r = quell("shaper cap ei --cv --m1 1 --m2 1 --k 1 --velocity 4.2426 --json");
+  // EI for a move of 0.1 mm (d = 4e-4): the continuation stalls just short of it and the
+  // search finds no verified root (documented in docs/cap.md).
+  const CliRun r = quell("shaper cap ei --m1 1 --m2 1 --k 1 --distance 0.0001 --json");
   EXPECT_EQ(r.code, 1);
   EXPECT_THAT(r.err, HasSubstr("no solution: ei CAP shaper for parameter"));
   EXPECT_TRUE(r.out.empty());

@@ -234,12 +234,15 @@ TEST(Cap, WarmColdAndSearchAgree) {
 
 // The ZVD branch ends at d = 4 pi^2 (x_d = pi^2 here): the inner pulses shrink to zero width
 // and the shaper becomes the plain bang-bang with one flexible period per pulse (its
-// vibration vector (1 - e^{i w T})^2 has a double zero). Beyond it the search answers.
+// vibration vector (1 - e^{i w T})^2 has a double zero). Beyond it the search answers with an
+// asymmetric shaper (9.9944 s at x_d = 1.01 pi^2; the same length was the best of 20,000
+// random starts in a separate run), whose mirror image in time is a shaper too.
 TEST(Cap, ZvdBranchEndsAtThePlainBangBang) {
   CapSpec spec = benchmark(CapFamily::kZvd);
   spec.distance_m = kPi * kPi * (1 - 1e-4);
   const auto s = design_cap(spec, SolverStart::kCold);
   ASSERT_TRUE(s) << s.error().reason;
+  EXPECT_EQ(s->start, "continuation");
   const double period = 1.0 / spec.frequency_hz;
   EXPECT_NEAR(s->move_time_s, 2 * period, 1e-3 * period);
   EXPECT_LT(s->switches[2].time_s - s->switches[1].time_s, 1e-2 * period);
@@ -247,8 +250,17 @@ TEST(Cap, ZvdBranchEndsAtThePlainBangBang) {
   const auto beyond = design_cap(spec);
   ASSERT_TRUE(beyond) << beyond.error().reason;
   EXPECT_EQ(beyond->start, "search");
+  EXPECT_NEAR(beyond->move_time_s, 9.9944, 1e-4);
   EXPECT_LE(max_residual(*beyond), 1e-9);
   expect_simulation_agrees(dynamics::TwoMassModel{}, *beyond);
+  // Asymmetric; reversed in time (amplitudes are symmetric) it meets the same constraints.
+  const auto& sw = beyond->switches;
+  EXPECT_GT(std::abs(sw[1].time_s + sw[5].time_s - beyond->move_time_s), 0.1);
+  CapShaper mirror = *beyond;
+  for (std::size_t i = 0; i < sw.size(); ++i)
+    mirror.switches[i].time_s = beyond->move_time_s - sw[sw.size() - 1 - i].time_s;
+  EXPECT_LT(cap_residual(mirror.switches, spec.frequency_hz), 1e-9);
+  expect_simulation_agrees(dynamics::TwoMassModel{}, mirror);
 }
 
 // Seeded random plants and moves: every returned shaper meets every constraint, and the
@@ -256,10 +268,10 @@ TEST(Cap, ZvdBranchEndsAtThePlainBangBang) {
 TEST(Cap, RandomPlantsMeetEveryConstraintAndSimulationAgrees) {
   const unsigned seed = 4242;
   std::mt19937 rng(seed);
-  // d in [0.05, 20] rest to rest, v in [0.05, 7] constant velocity (the search finds no CV EI
-  // at v = 8 or 12; see docs/cap.md).
+  // d (rest to rest) and v (constant velocity) log-uniform in [0.05, 20]: inside and beyond
+  // the published branches.
   std::uniform_real_distribution<double> mass(0.2, 5.0), stiff(0.2, 50.0), force(0.5, 3.0),
-      log_d(std::log(0.05), std::log(20.0)), log_v(std::log(0.05), std::log(7.0));
+      log_d(std::log(0.05), std::log(20.0)), log_v(std::log(0.05), std::log(20.0));
   for (int c = 0; c < 12; ++c) {
     const dynamics::TwoMassModel m{mass(rng), mass(rng), stiff(rng)};
     const double umax = force(rng), d_rest = std::exp(log_d(rng)), d_cv = std::exp(log_v(rng));
@@ -453,4 +465,25 @@ TEST(Cap, EiOtherVibrationLimits) {
   const auto none = cap_insensitivity(*s, 0.04);
   ASSERT_FALSE(none);
   EXPECT_THAT(none.error().reason, HasSubstr("above the level 0.04"));
+}
+
+// CV2HMPEI.gms's family: two-hump EI accelerating to a constant velocity (2Q + 4 = 8
+// switches), both pulse patterns; measured 5% insensitivity 0.524 (on-off), 0.500 (bang-bang).
+TEST(Cap, ConstantVelocityTwoHumpEi) {
+  for (CapPulses pulses : {CapPulses::kOnOff, CapPulses::kBangBang}) {
+    CapSpec spec = benchmark(CapFamily::kEi);
+    spec.motion = CapMotion::kConstantVelocity;
+    spec.pulses = pulses;
+    spec.humps = 2;
+    const auto s = design_cap(spec);
+    ASSERT_TRUE(s) << s.error().reason;
+    EXPECT_EQ(s->switches.size(), 8u);
+    EXPECT_LE(max_residual(*s), 1e-9);
+    EXPECT_EQ(s->zero_ratios.size(), 2u);
+    EXPECT_EQ(s->hump_ratios.size(), 2u);
+    expect_simulation_agrees(dynamics::TwoMassModel{}, *s);
+    const auto band = cap_insensitivity(*s, 0.05);
+    ASSERT_TRUE(band);
+    EXPECT_NEAR(band->width, pulses == CapPulses::kOnOff ? 0.524 : 0.500, 1e-3);
+  }
 }
