@@ -487,3 +487,26 @@ TEST(Cap, ConstantVelocityTwoHumpEi) {
     EXPECT_NEAR(band->width, pulses == CapPulses::kOnOff ? 0.524 : 0.500, 1e-3);
   }
 }
+
+// CAPEI.gms (Appendix A): WDH = 2 Hz, V = 0.05, FINPOS = 0.07032 (OCR ",07032"), and initial
+// guesses T = [0, 0.179, 0.236, 0.441, 0.646, 0.703, 0.882] (s), zero guesses 0.95 and 1.05 w.
+// The guesses are the solution for FINPOS = (1/4) sum A_i t_i^2, i.e. x_d = FINPOS with
+// M / u_max = 2 (the benchmark's masses): solved, they agree to their 3 printed decimals.
+TEST(Cap, CapeiScriptCase) {
+  const double w = 4 * kPi;  // 2 Hz
+  const dynamics::TwoMassModel m{1.0, 1.0, 0.5 * w * w};
+  CapSpec spec;
+  spec.family = CapFamily::kEi;
+  spec.frequency_hz = m.flexible_frequency_hz();
+  spec.total_mass_kg = m.total_mass_kg();
+  spec.distance_m = 0.07032;
+  EXPECT_NEAR(spec.frequency_hz, 2.0, 1e-12);
+  const auto s = design_cap(spec);
+  ASSERT_TRUE(s) << s.error().reason;
+  expect_times(*s, {0, 0.179, 0.236, 0.441, 0.646, 0.703, 0.882}, 1e-3);
+  ASSERT_EQ(s->zero_ratios.size(), 2u);
+  EXPECT_NEAR(s->zero_ratios[0], 0.95, 0.015);
+  EXPECT_NEAR(s->zero_ratios[1], 1.05, 0.015);
+  EXPECT_LE(max_residual(*s), 1e-9);
+  expect_simulation_agrees(m, *s);
+}

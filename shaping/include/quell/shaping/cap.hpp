@@ -98,20 +98,24 @@ std::vector<double> cap_amplitudes(CapFamily family, CapMotion motion, CapPulses
 /// The non-dimensional parameter of the spec: d = M w^2 x_d / u_max or v = M w v / u_max.
 double cap_parameter(const CapSpec& spec);
 
-/// Designs the CAP shaper. kWarm: closed forms (rest-to-rest ZV, constant-velocity on-off ZV)
-/// or Newton straight from the report's published switch times, then continuation in the
-/// move distance (and V) from them; kCold: only that continuation. Families without published
-/// times (constant-velocity ZVD and EI, multi-hump EI), and requests beyond the end of the
-/// published branch (a pulse width reaches zero: rest-to-rest ZVD at d = 4 pi^2, where the
-/// shaper becomes the plain bang-bang with one period per pulse; EI, V = 0.05, near d = 25),
-/// use search_cap, whose shortest root is not proven time-optimal (start says "search").
+/// Designs the CAP shaper. kWarm: closed forms (rest-to-rest ZV; constant-velocity on-off ZV
+/// for v < 2 pi) or Newton straight from the report's published switch times, then
+/// continuation in the move distance (and V) from them; kCold: straight to that
+/// continuation. Families without published times (constant-velocity ZVD and EI, multi-hump
+/// EI) take the shortest root of search_cap at the request (then continuation from the
+/// search's shaper at the benchmark parameter); requests beyond the end of the published
+/// branch (a pulse width reaches zero: rest-to-rest ZVD at d = 4 pi^2, where the shaper becomes
+/// the plain bang-bang with one period per pulse; EI, V = 0.05, near d = 25) fall back to
+/// search_cap too. Search results are not proven time-optimal (start says "search").
 /// Throws std::invalid_argument for a bad spec; no solution (with the reasons) when no start
 /// gives a verified shaper.
 Expected<CapShaper> design_cap(const CapSpec& spec, SolverStart start = SolverStart::kWarm);
 
-/// Multi-start search without any published data: Newton from a grid of evenly spaced switch
-/// times over a range of lengths; returns the shortest verified shaper. Slower; used where no
-/// published start exists and, in tests, to confirm that the continued branch is the shortest.
+/// Multi-start search without any published data: Newton from evenly spaced (and end- or
+/// middle-bunched) switch times over a range of lengths, velocity-matched pulse patterns
+/// (constant velocity) and 300 seeded random switch-time sets; returns the shortest verified
+/// shaper (deterministic). About 450 Newton starts: used where no published start exists and,
+/// in tests, to confirm that the continued branch is the shortest.
 Expected<CapShaper> search_cap(const CapSpec& spec);
 
 /// The flexible mode's residual vibration after the switches at frequency_hz, as a fraction
