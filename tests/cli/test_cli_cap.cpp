@@ -209,3 +209,13 @@ TEST(CliCap, LevelSetsTheInsensitivityBand) {
   EXPECT_GT(at15["insensitivity"]["width"].get<double>(), 0.2118);
   EXPECT_EQ(at15["insensitivity"]["level"].get<double>(), 0.15);
 }
+
+TEST(CliCap, UnwritableCsvExitsTwoAndWritesNothing) {
+  const auto dir = temp_dir() / "no-such-dir";
+  const CliRun r =
+      quell("shaper cap zv" + kBenchmark + " --csv '" + (dir / "r.csv").string() + "'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("r.csv"));
+  EXPECT_TRUE(r.out.empty());
+  EXPECT_FALSE(std::filesystem::exists(dir));
+}
