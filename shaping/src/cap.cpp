@@ -25,11 +25,12 @@ const std::vector<double> kPublishedZvd{0, 0.7124, 1.6563, 2.9330, 4.2097, 5.153
 const std::vector<double> kPublishedEi{0, 0.7188, 1.6731, 2.9465, 4.2199, 5.1742, 5.8930};
 constexpr double kPublishedVtol = 0.05;
 
-// |sum A_i exp(i r tau_i)| and its derivative by r, for the flexible mode (zeta = 0).
+// The vibration vector sum A_i exp(i w t_i) of the flexible mode (zeta = 0) and w times its
+// derivative by w (dimensionless). With t in s and w in rad/s, or t = tau and w = ratio r.
 struct Vib {
   std::complex<double> v, dv;
   [[nodiscard]] double mag() const { return std::abs(v); }
-  [[nodiscard]] double slope() const {  // d|v|/dr
+  [[nodiscard]] double slope() const {  // w d|v|/dw: zero at a hump
     const double m = mag();
     return m > 0 ? (v.real() * dv.real() + v.imag() * dv.imag()) / m : 0.0;
   }
@@ -40,7 +41,7 @@ Vib vib(const std::vector<Impulse>& s, double w) {
   for (const Impulse& i : s) {
     const std::complex<double> e = i.amplitude * std::polar(1.0, w * i.time_s);
     out.v += e;
-    out.dv += std::complex<double>(0.0, i.time_s) * e;  // d/dw; times w gives d/dr
+    out.dv += std::complex<double>(0.0, i.time_s) * e;  // d/dw
   }
   out.dv *= w;
   return out;
@@ -53,7 +54,7 @@ double omega(const CapSpec& s) {
   return rad_per_s(s.frequency_hz);
 }
 
-// The square problem of a spec, without its rigid-body parameter and V (set per use).
+// The square problem of a spec (continuations move its rigid-body parameter and V).
 SquareProblem problem_of(const CapSpec& spec) {
   SquareProblem p;
   p.fixed_amplitudes = cap_amplitudes(spec.family, spec.motion, spec.pulses, spec.humps);
@@ -194,7 +195,7 @@ Expected<CapShaper> verify(const CapSpec& spec, const SquareProblem& p, const Sq
   const Vib at_mode = vib(imps, w);
   if (p.at_model == ModelCondition::kHump) {
     add_check(c, "vibration at the mode (Eq. 9)", at_mode.mag(), spec.vtol);
-    add_check(c, "slope of vibration at the mode (Eq. 12)", at_mode.slope(), 0.0);
+    add_check(c, "w d(vibration)/dw at the mode (Eq. 12)", at_mode.slope(), 0.0);
   } else {
     add_check(c, "vibration at the mode (Eq. 4)", at_mode.mag(), 0.0);
   }
@@ -217,7 +218,7 @@ Expected<CapShaper> verify(const CapSpec& spec, const SquareProblem& p, const Sq
     if (!(r > 0.0)) return no_solution("solution has a hump at a non-positive frequency");
     const Vib h = vib(imps, r * w);
     add_check(c, "vibration at hump " + format_number(r), h.mag(), spec.vtol);
-    add_check(c, "slope of vibration at hump " + format_number(r), h.slope(), 0.0);
+    add_check(c, "w d(vibration)/dw at hump " + format_number(r), h.slope(), 0.0);
     features.push_back({r, false});
   }
   if (spec.family == CapFamily::kEi) {
