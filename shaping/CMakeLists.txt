@@ -3,5 +3,6 @@ quell_add_module(shaping
           src/design.cpp src/apply.cpp
           src/constrained.cpp
           src/band.cpp
+          src/cap.cpp
   DEPENDS quell::core
   PRIVATE_DEPENDS Eigen3::Eigen NLopt::nlopt)

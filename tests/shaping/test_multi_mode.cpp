@@ -136,7 +136,9 @@ TEST(MultiModeDirect, ThreeAndFourModesSolvedTogetherAreShorterThanConvolution) 
       double conv = 0.0;
       for (const Mode& m : modes) {
         EXPECT_LE(residual_vibration(sol->sequence, m.frequency_hz, m.zeta), 1e-9);
-        if (d == 1) EXPECT_LE(vibration_derivative(sol->sequence, m.frequency_hz, m.zeta, 1), 1e-9);
+        if (d == 1) {
+          EXPECT_LE(vibration_derivative(sol->sequence, m.frequency_hz, m.zeta, 1), 1e-9);
+        }
         conv += d == 1 ? zvd(m.frequency_hz, m.zeta).duration_s()
                        : zv(m.frequency_hz, m.zeta).duration_s();
       }
