@@ -1,1 +1,2 @@
 quell_add_test(test_dynamics SOURCES test_simulate.cpp LIBS quell::dynamics quell::shaping)
+quell_add_test(test_dynamics_digital SOURCES test_digital_simulation.cpp LIBS quell::dynamics quell::shaping)
