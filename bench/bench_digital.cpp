@@ -56,7 +56,10 @@ void run_digital(benchmark::State& state, DigitalMethod method) {
 void BM_Digital_ExactSolveZvd(benchmark::State& state) {
   for (auto _ : state)
     for (const Case& c : cases()) {
-      auto e = quell::shaping::exact_digital({c.modes, 1}, c.dt_s);
+      quell::shaping::GridConstraints gc;
+      gc.modes = c.modes;
+      gc.derivatives = 1;
+      auto e = quell::shaping::exact_digital(gc, c.dt_s);
       benchmark::DoNotOptimize(e);
     }
 }

@@ -126,7 +126,8 @@ void add_digital_command(CLI::App& app) {
       ->add_option("--method", a->method,
                    "nearest (move to the nearest step), split (Murphy-Watanabe, renormalised), "
                    "extrapolate (Rappole's linear split), exact (minimum-length grid solution of "
-                   "the constraints; zv..zvddd), matrix (report Eqs. 13-20; zv..zvddd)")
+                   "the constraints; zv..zvddd, ei, ei2, ei3), matrix (report Eqs. 13-20; "
+                   "zv..zvddd)")
       ->required();
   digital
       ->add_option("--multi", a->multi,

@@ -34,10 +34,20 @@ void validate_constraints(const char* where, const GridConstraints& c, double dt
   require_positive(where, "dt_s", dt_s, "s");
   if (c.derivatives < 0 || c.derivatives > 3)
     fail_input(where, "derivatives = " + std::to_string(c.derivatives) + " must be in [0, 3]");
-  for (std::size_t i = 0; i < c.modes.size(); ++i) {
-    require_positive(where, "modes[" + std::to_string(i) + "].frequency_hz",
-                     c.modes[i].frequency_hz, "Hz");
-    require_damping(where, "modes[" + std::to_string(i) + "].zeta", c.modes[i].zeta);
+  auto modes = [&](const std::vector<Mode>& ms, const char* name) {
+    for (std::size_t i = 0; i < ms.size(); ++i) {
+      const std::string n = std::string(name) + "[" + std::to_string(i) + "]";
+      require_positive(where, n + ".frequency_hz", ms[i].frequency_hz, "Hz");
+      require_damping(where, n + ".zeta", ms[i].zeta);
+    }
+  };
+  modes(c.modes, "modes");
+  modes(c.zeros, "zeros");
+  modes(c.limited, "limited");
+  if (!c.limited.empty()) {
+    require_in_range(where, "vtol", c.vtol, 0.0, false, 1.0, false);
+    if (c.sides < 4 || c.sides > 64)
+      fail_input(where, "sides = " + std::to_string(c.sides) + " must be in [4, 64]");
   }
 }
 
@@ -304,7 +314,10 @@ GridSystem grid_system(const GridConstraints& constraints, double dt_s,
   if (steps.empty()) fail_input("shaping::grid_system", "steps is empty");
   GridSystem s;
   s.cols = steps.size();
-  s.rows = 1 + 2 * static_cast<std::size_t>(constraints.derivatives + 1) * constraints.modes.size();
+  s.inequalities = static_cast<std::size_t>(constraints.sides) * constraints.limited.size();
+  s.rows = 1 +
+           2 * static_cast<std::size_t>(constraints.derivatives + 1) * constraints.modes.size() +
+           2 * constraints.zeros.size() + s.inequalities;
   s.m.assign(s.rows * s.cols, 0.0);
   s.b.assign(s.rows, 0.0);
   s.b[0] = 1.0;
@@ -312,15 +325,32 @@ GridSystem grid_system(const GridConstraints& constraints, double dt_s,
   const double scale = tn > 0.0 ? tn : 1.0;
   for (std::size_t c = 0; c < s.cols; ++c) s.m[c] = 1.0;
   std::size_t row = 1;
-  for (const Mode& m : constraints.modes) {
+  // Rows of the vibration vector's cosine and sine parts at a mode, weighted by (t/T)^d.
+  auto vector_rows = [&](const Mode& m, int d) {
     const double w = rad_per_s(m.frequency_hz), wd = w * std::sqrt(1.0 - m.zeta * m.zeta);
-    for (int d = 0; d <= constraints.derivatives; ++d, row += 2) {
-      for (std::size_t c = 0; c < s.cols; ++c) {
-        const double t = static_cast<double>(steps[c]) * dt_s;
-        const double e = std::pow(t / scale, d) * std::exp(-m.zeta * w * (tn - t));
-        s.m[row * s.cols + c] = e * std::cos(wd * t);
-        s.m[(row + 1) * s.cols + c] = e * std::sin(wd * t);
-      }
+    for (std::size_t c = 0; c < s.cols; ++c) {
+      const double t = static_cast<double>(steps[c]) * dt_s;
+      const double e = std::pow(t / scale, d) * std::exp(-m.zeta * w * (tn - t));
+      s.m[row * s.cols + c] = e * std::cos(wd * t);
+      s.m[(row + 1) * s.cols + c] = e * std::sin(wd * t);
+    }
+    row += 2;
+  };
+  for (const Mode& m : constraints.modes)
+    for (int d = 0; d <= constraints.derivatives; ++d) vector_rows(m, d);
+  for (const Mode& m : constraints.zeros) vector_rows(m, 0);
+  const double limit = constraints.vtol * std::cos(kPi / constraints.sides);
+  for (const Mode& m : constraints.limited) {
+    const std::size_t base = row;
+    vector_rows(m, 0);  // cos row at base, sin row at base + 1; replaced by the polygon below
+    std::vector<double> cs(s.m.begin() + static_cast<std::ptrdiff_t>(base * s.cols),
+                           s.m.begin() + static_cast<std::ptrdiff_t>((base + 2) * s.cols));
+    row = base;
+    for (int p = 0; p < constraints.sides; ++p, ++row) {
+      const double th = kTwoPi * p / constraints.sides;
+      for (std::size_t c = 0; c < s.cols; ++c)
+        s.m[row * s.cols + c] = std::cos(th) * cs[c] + std::sin(th) * cs[s.cols + c];
+      s.b[row] = limit;
     }
   }
   return s;
@@ -335,7 +365,20 @@ GridFeasibility grid_feasibility(const GridConstraints& constraints, double dt_s
                            std::to_string(kMaxGridSteps) + "]");
   std::vector<std::int64_t> grid(static_cast<std::size_t>(steps));
   for (std::int64_t k = 0; k < steps; ++k) grid[static_cast<std::size_t>(k)] = k;
-  const GridSystem sys = grid_system(constraints, dt_s, grid);
+  GridSystem sys = grid_system(constraints, dt_s, grid);
+  if (sys.inequalities > 0) {  // a slack column >= 0 for each <= row
+    GridSystem wide = sys;
+    wide.cols = sys.cols + sys.inequalities;
+    wide.m.assign(wide.rows * wide.cols, 0.0);
+    for (std::size_t r = 0; r < sys.rows; ++r) {
+      std::copy(sys.m.begin() + static_cast<std::ptrdiff_t>(r * sys.cols),
+                sys.m.begin() + static_cast<std::ptrdiff_t>((r + 1) * sys.cols),
+                wide.m.begin() + static_cast<std::ptrdiff_t>(r * wide.cols));
+      if (r >= sys.rows - sys.inequalities)
+        wide.m[r * wide.cols + sys.cols + (r - (sys.rows - sys.inequalities))] = 1.0;
+    }
+    sys = std::move(wide);
+  }
   const Eigen::MatrixXd m = to_matrix(sys);
   const Eigen::VectorXd b = Eigen::Map<const Eigen::VectorXd>(sys.b.data(), sys.b.size());
   Eigen::VectorXd x = nnls(m, b);
@@ -364,22 +407,32 @@ GridFeasibility grid_feasibility(const GridConstraints& constraints, double dt_s
   }
   out.residual_norm = static_cast<double>(std::sqrt(yy));
   out.feasible = out.residual_norm <= kFeasibleResidual;
-  out.amplitudes.assign(x.data(), x.data() + x.size());
+  out.amplitudes.assign(x.data(), x.data() + steps);
   for (Ext v : y) out.certificate.push_back(static_cast<double>(v));
   out.max_dual = static_cast<double>(max_dual);
   out.gap = static_cast<double>(gap);
   return out;
 }
 
-Expected<ExactDigital> exact_digital(const GridConstraints& constraints, double dt_s) {
+Expected<ExactDigital> exact_digital(const GridConstraints& constraints, double dt_s,
+                                     std::optional<double> length_hint_s) {
   constexpr const char* kWhere = "shaping::exact_digital";
   validate_constraints(kWhere, constraints, dt_s);
-  if (constraints.modes.empty()) fail_input(kWhere, "modes is empty; give at least 1 mode");
+  if (constraints.modes.empty() && constraints.zeros.empty())
+    fail_input(kWhere, "modes and zeros are empty; give at least 1 mode or zero");
   double guess_s = 0;  // length of the convolved continuous ZV^(d+1) shapers: a starting point
   for (std::size_t i = 0; i < constraints.modes.size(); ++i) {
     require_resolvable(kWhere, dt_s, constraints.modes[i], i);
     guess_s += 0.5 * (constraints.derivatives + 1) *
                damped_period_s(constraints.modes[i].frequency_hz, constraints.modes[i].zeta);
+  }
+  for (std::size_t i = 0; i < constraints.zeros.size(); ++i) {
+    require_resolvable(kWhere, dt_s, constraints.zeros[i], i);
+    guess_s += 0.5 * damped_period_s(constraints.zeros[i].frequency_hz, constraints.zeros[i].zeta);
+  }
+  if (length_hint_s) {
+    require_positive(kWhere, "length_hint_s", *length_hint_s, "s");
+    guess_s = *length_hint_s;
   }
   if (guess_s / dt_s > static_cast<double>(kMaxGridSteps))
     fail_input(kWhere, "dt_s = " + format_number(dt_s) + " s needs about " +
@@ -390,16 +443,37 @@ Expected<ExactDigital> exact_digital(const GridConstraints& constraints, double 
     ++out.feasibility_solves;
     return grid_feasibility(constraints, dt_s, n);
   };
+  // Exponential search outwards from the guess (feasibility grows with N), then bisection
+  // between the last infeasible lo and the first feasible hi.
   std::int64_t lo = 1;  // one impulse at t = 0 leaves all the vibration: infeasible
-  std::int64_t hi = std::max<std::int64_t>(2, static_cast<std::int64_t>(std::ceil(guess_s / dt_s)));
+  std::int64_t hi = std::clamp<std::int64_t>(
+      static_cast<std::int64_t>(std::ceil(guess_s / dt_s)) + 1, 2, kMaxGridSteps);
   GridFeasibility best = feasible(hi);
-  while (!best.feasible) {
+  if (best.feasible) {
+    for (std::int64_t step = 1; hi - step > lo; step *= 2) {
+      GridFeasibility f = feasible(hi - step);
+      if (!f.feasible) {
+        lo = hi - step;
+        break;
+      }
+      hi -= step;
+      best = std::move(f);
+    }
+  } else {
     lo = hi;
-    if (hi == kMaxGridSteps)
-      return no_solution("no non-negative sequence on up to " + std::to_string(kMaxGridSteps) +
-                         " steps of " + format_number(dt_s) + " s meets the constraints");
-    hi = std::min(2 * hi, kMaxGridSteps);
-    best = feasible(hi);
+    for (std::int64_t step = 1;; step *= 2) {
+      if (lo == kMaxGridSteps)
+        return no_solution("no non-negative sequence on up to " + std::to_string(kMaxGridSteps) +
+                           " steps of " + format_number(dt_s) + " s meets the constraints");
+      const std::int64_t next = std::min(lo + step, kMaxGridSteps);
+      GridFeasibility f = feasible(next);
+      if (f.feasible) {
+        hi = next;
+        best = std::move(f);
+        break;
+      }
+      lo = next;
+    }
   }
   while (hi - lo > 1) {
     const std::int64_t mid = lo + (hi - lo) / 2;
@@ -453,12 +527,35 @@ Expected<std::vector<GridImpulse>> solve_on_steps(const GridConstraints& constra
   return out;
 }
 
+namespace {
+// Local minima (frequency, residual) of the residual over [lo_hz, hi_hz]: a scan of 400
+// points, each interior minimum refined by golden section to 1e-10 relative; the ends count
+// when the residual falls towards them.
+std::vector<std::pair<double, double>> scan_minima(const ImpulseSequence& sequence, double zeta,
+                                                   double lo_hz, double hi_hz) {
+  constexpr std::size_t kScan = 400;
+  std::vector<double> f(kScan), v(kScan);
+  for (std::size_t k = 0; k < kScan; ++k)
+    f[k] = lo_hz + (hi_hz - lo_hz) * static_cast<double>(k) / static_cast<double>(kScan - 1);
+  residual_vibration(sequence, f.data(), kScan, zeta, v.data());
+  auto at = [&](double x) { return residual_vibration(sequence, x, zeta); };
+  std::vector<std::pair<double, double>> minima;
+  for (std::size_t k = 1; k + 1 < kScan; ++k)
+    if (v[k] <= v[k - 1] && v[k] <= v[k + 1]) {
+      const double x = golden_min(at, f[k - 1], f[k + 1], 1e-10);
+      minima.emplace_back(x, at(x));
+    }
+  if (v.front() < v[1]) minima.emplace_back(f.front(), v.front());
+  if (v.back() < v[kScan - 2]) minima.emplace_back(f.back(), v.back());
+  return minima;
+}
+}  // namespace
+
 std::vector<DigitalModeReport> digital_report(const ImpulseSequence& sequence,
                                               const std::vector<Mode>& modes, double level) {
   constexpr const char* kWhere = "shaping::digital_report";
   require_in_range(kWhere, "level", level, 0.0, false, 1.0, false);
   std::vector<DigitalModeReport> out;
-  constexpr std::size_t kScan = 400;
   for (std::size_t i = 0; i < modes.size(); ++i) {
     const Mode& m = modes[i];
     DigitalModeReport r;
@@ -470,21 +567,9 @@ std::vector<DigitalModeReport> digital_report(const ImpulseSequence& sequence,
       if (o.frequency_hz < m.frequency_hz) lo = std::max(lo, mid);
       if (o.frequency_hz > m.frequency_hz) hi = std::min(hi, mid);
     }
-    std::vector<double> f(kScan), v(kScan);
-    for (std::size_t k = 0; k < kScan; ++k)
-      f[k] = lo + (hi - lo) * static_cast<double>(k) / static_cast<double>(kScan - 1);
-    residual_vibration(sequence, f.data(), kScan, m.zeta, v.data());
-    auto at = [&](double x) { return residual_vibration(sequence, x, m.zeta); };
-    std::vector<std::pair<double, double>> minima;  // (frequency, residual)
-    for (std::size_t k = 1; k + 1 < kScan; ++k)
-      if (v[k] <= v[k - 1] && v[k] <= v[k + 1]) {
-        const double x = golden_min(at, f[k - 1], f[k + 1], 1e-10);
-        minima.emplace_back(x, at(x));
-      }
+    std::vector<std::pair<double, double>> minima = scan_minima(sequence, m.zeta, lo, hi);
     // The design frequency itself is a candidate (a continuous shaper's exact zero).
     minima.emplace_back(m.frequency_hz, r.residual);
-    if (v.front() < v[1]) minima.emplace_back(f.front(), v.front());
-    if (v.back() < v[kScan - 2]) minima.emplace_back(f.back(), v.back());
     double least = 1e300;
     for (const auto& [x, y] : minima) least = std::min(least, y);
     double best_f = m.frequency_hz, best_v = r.residual, best_d = 1e300;
@@ -524,12 +609,20 @@ Expected<DigitalShaper> design_digital(Family family, const std::vector<Mode>& m
   }
   const bool resolves = method == DigitalMethod::kExact || method == DigitalMethod::kMatrix;
   const int derivatives = derivatives_of(family);
-  if (resolves && derivatives < 0)
-    fail_input(kWhere, "method = " + std::string(to_string(method)) +
-                           " re-solves the zero-vibration constraints of zv, zvd, zvdd, zvddd; "
-                           "family " +
-                           std::string(to_string(family)) +
-                           " is not supported (use nearest, split or extrapolate)");
+  const bool ei = family == Family::kEi || family == Family::kEi2 || family == Family::kEi3;
+  if (method == DigitalMethod::kMatrix && derivatives < 0)
+    fail_input(kWhere,
+               "method = matrix solves the square system of the zero-vibration families zv, zvd, "
+               "zvdd, zvddd; family " +
+                   std::string(to_string(family)) +
+                   " is not supported (use exact for ei, ei2, "
+                   "ei3, or nearest, split, extrapolate)");
+  if (method == DigitalMethod::kExact && derivatives < 0 && !ei)
+    fail_input(kWhere,
+               "method = exact re-solves the constraints of zv, zvd, zvdd, zvddd, ei, "
+               "ei2, ei3; family " +
+                   std::string(to_string(family)) +
+                   " is not supported (use nearest, split or extrapolate)");
   const bool per_mode = multi == MultiMode::kConvolve && modes.size() > 1;
   DigitalShaper out;
   out.family = family;
@@ -541,6 +634,9 @@ Expected<DigitalShaper> design_digital(Family family, const std::vector<Mode>& m
   // The continuous shaper (always, except exact with a direct combination design() lacks).
   const bool direct_supported =
       modes.size() == 1 || (modes.size() == 2 && (family == Family::kZv || family == Family::kZvd));
+  const int humps = family == Family::kEi2   ? 2
+                    : family == Family::kEi3 ? 3
+                                             : spec.humps.value_or(1);
   if (!(method == DigitalMethod::kExact && multi == MultiMode::kDirect && !direct_supported)) {
     auto cont = design(family, modes, multi, spec);
     if (!cont) return no_solution("continuous design: " + cont.error().reason);
@@ -551,17 +647,89 @@ Expected<DigitalShaper> design_digital(Family family, const std::vector<Mode>& m
     out.continuous = std::move(*cont);
   }
 
+  // The grid constraints for a set of modes. EI: each mode's continuous EI gives its touchdown
+  // zeros (minima with residual < 1e-7 within its band at level V) and 4 (Q + 1) + 1 limited
+  // frequencies evenly spaced from its lowest to its highest zero.
+  std::vector<GridConstraints> used;
+  std::vector<std::size_t> zero_group;  // EI: which mode each of the latest zeros belongs to
+  auto constraints_for = [&](const std::vector<Mode>& ms) -> Expected<GridConstraints> {
+    GridConstraints gc;
+    if (!ei) {
+      gc.modes = ms;
+      gc.derivatives = derivatives < 0 ? 0 : derivatives;
+      return gc;
+    }
+    gc.vtol = spec.vtol;
+    zero_group.clear();
+    for (const Mode& m : ms) {
+      ShaperSpec one = spec;
+      one.mode = m;
+      auto c = design(family, one);
+      if (!c)
+        return no_solution("continuous " + std::string(to_string(family)) + ": " +
+                           c.error().reason);
+      // Search the continuous shaper's band at level V (humps included), widened by 2 %.
+      const auto band = insensitivity(c->sequence, m.frequency_hz, m.zeta, spec.vtol);
+      const double lo = band ? 0.98 * band->low : 0.5, hi = band ? 1.02 * band->high : 1.5;
+      std::vector<double> z;
+      for (const auto& [f, v] :
+           scan_minima(c->sequence, m.zeta, lo * m.frequency_hz, hi * m.frequency_hz))
+        if (v < 1e-7) z.push_back(f);
+      if (z.size() < 2)
+        return no_solution("continuous " + std::string(to_string(family)) + " at " +
+                           format_number(m.frequency_hz) + " Hz shows " + std::to_string(z.size()) +
+                           " touchdown zeros; 2 or more are needed");
+      for (double f : z) {
+        gc.zeros.push_back({f, m.zeta});
+        zero_group.push_back(static_cast<std::size_t>(&m - ms.data()));
+      }
+      const int k = 4 * (humps + 1) + 1;
+      for (int j = 0; j < k; ++j)
+        gc.limited.push_back({z.front() + (z.back() - z.front()) * j / (k - 1), m.zeta});
+    }
+    return gc;
+  };
   // One grid sequence for a set of modes from a continuous sequence.
   auto convert = [&](const ImpulseSequence* seq,
                      const std::vector<Mode>& ms) -> Expected<std::vector<GridImpulse>> {
-    const GridConstraints gc{ms, derivatives < 0 ? 0 : derivatives};
+    if (!resolves) return to_grid(*seq, dt_s, method, ms.front());
+    auto made = constraints_for(ms);
+    if (!made) return no_solution(made.error().reason);
+    GridConstraints gc = *made;
     switch (method) {
       case DigitalMethod::kExact: {
-        auto e = exact_digital(gc, dt_s);
+        const std::optional<double> hint =
+            seq ? std::optional<double>(seq->last_time_s()) : std::nullopt;
+        auto e = exact_digital(gc, dt_s, hint);
+        // EI: the limit holds at the sampled frequencies only. Cutting planes: add every local
+        // peak above V between the touchdowns (on a 400-point scan per mode) and solve again.
+        for (int round = 0; e && !gc.limited.empty() && round < 8; ++round) {
+          const ImpulseSequence q = from_grid(e->steps, dt_s);
+          std::vector<Mode> peaks;
+          for (std::size_t i = 0; i + 1 < gc.zeros.size(); ++i) {
+            if (zero_group[i + 1] != zero_group[i]) continue;  // the next mode's zeros
+            const double lo = gc.zeros[i].frequency_hz, hi = gc.zeros[i + 1].frequency_hz;
+            const double z = gc.zeros[i].zeta;
+            double best = -1, at = lo;
+            for (int k = 1; k < 400; ++k) {
+              const double f = lo + (hi - lo) * k / 400.0, v = residual_vibration(q, f, z);
+              if (v > best) {
+                best = v;
+                at = f;
+              }
+            }
+            if (best > gc.vtol) peaks.push_back({at, z});
+          }
+          if (peaks.empty()) break;
+          gc.limited.insert(gc.limited.end(), peaks.begin(), peaks.end());
+          e = exact_digital(gc, dt_s, hint);
+        }
+        used.push_back(gc);
         if (!e) return no_solution(e.error().reason);
         return e->steps;
       }
       case DigitalMethod::kMatrix:
+        used.push_back(gc);
         return solve_on_steps(gc, dt_s, report_digital_steps(*seq, dt_s));
       default:
         return to_grid(*seq, dt_s, method, ms.front());
@@ -588,7 +756,7 @@ Expected<DigitalShaper> design_digital(Family family, const std::vector<Mode>& m
     add_check(out.checks, "unity gain", out.sequence.gain(), 1.0);
     add_check(out.checks, "first impulse at step 0", static_cast<double>(out.steps.front().step),
               0.0);
-    for (std::size_t i = 0; i < modes.size(); ++i) {
+    for (std::size_t i = 0; i < modes.size() && !ei; ++i) {
       const Mode& m = modes[i];
       add_check(out.checks, "residual at mode " + std::to_string(i),
                 residual_vibration(out.sequence, m.frequency_hz, m.zeta), 0.0);
@@ -597,6 +765,14 @@ Expected<DigitalShaper> design_digital(Family family, const std::vector<Mode>& m
                   "derivative " + std::to_string(k) + " of the vibration vector at mode " +
                       std::to_string(i),
                   vibration_derivative(out.sequence, m.frequency_hz, m.zeta, k), 0.0);
+    }
+    for (const GridConstraints& gc : used) {
+      for (const Mode& z : gc.zeros)
+        add_check(out.checks, "residual at touchdown " + format_number(z.frequency_hz) + " Hz",
+                  residual_vibration(out.sequence, z.frequency_hz, z.zeta), 0.0);
+      for (const Mode& l : gc.limited)
+        add_check(out.checks, "residual at " + format_number(l.frequency_hz) + " Hz <= V",
+                  residual_vibration(out.sequence, l.frequency_hz, l.zeta), gc.vtol, true);
     }
     if (method == DigitalMethod::kExact) {
       double least = 1e300;
@@ -609,6 +785,7 @@ Expected<DigitalShaper> design_digital(Family family, const std::vector<Mode>& m
                            std::string(to_string(family)) + ": constraint '" + c.name +
                            "' misses by " + format_number(c.residual));
   }
+  out.grid_constraints = std::move(used);
   out.report = digital_report(out.sequence, modes, level);
   return out;
 }

@@ -93,7 +93,8 @@ TEST(CliDigital, BadInputExitsTwoNamingTheParameter) {
                         Case{"zvd --freq 2 --dt 0.3 --method exact",
                              "dt_s = 0.3 s must be < half the damped period"},
                         Case{"zvd --freq 2 --dt 1e-7 --method nearest", "grid steps"},
-                        Case{"ei --freq 2 --dt 0.01 --method exact", "family ei is not supported"},
+                        Case{"ei --freq 2 --dt 0.01 --method matrix", "family ei is not supported"},
+                        Case{"negzv --freq 2 --dt 0.01 --method exact", "family negzv is not"},
                         Case{"zvd --freq 2 --dt 0.01 --method round", "method = 'round'"},
                         Case{"zvd --freq -2 --dt 0.01 --method exact", "frequency_hz = -2"}}) {
     const CliRun r = quell(std::string("shaper digital ") + c.args);

@@ -177,10 +177,12 @@ TEST(DigitalProperties, ExactMeetsConstraintsSitsOnTheGridAndIsMinimal) {
     // give b^T y = a^T M^T y <= max_dual; b^T y > max_dual is a contradiction. Below a residual
     // of 1e-6 (|y|^2 near the rounding of the products) the certificate is not decidable in
     // floating point; those cases are counted and must stay rare.
-    const GridConstraints gc{modes, fam == Family::kZv     ? 0
-                                    : fam == Family::kZvd  ? 1
-                                    : fam == Family::kZvdd ? 2
-                                                           : 3};
+    GridConstraints gc;
+    gc.modes = modes;
+    gc.derivatives = fam == Family::kZv     ? 0
+                     : fam == Family::kZvd  ? 1
+                     : fam == Family::kZvdd ? 2
+                                            : 3;
     const std::int64_t n = d.steps.back().step + 1;
     const GridFeasibility shorter = grid_feasibility(gc, dt, n - 1);
     EXPECT_FALSE(shorter.feasible);
@@ -291,6 +293,44 @@ TEST(DigitalProperties, ExactSolvesThreeModesTogether) {
   EXPECT_LE(d.sequence.duration_s(), conv.sequence.duration_s());
 }
 
+TEST(DigitalProperties, ExactEiKeepsTouchdownsAndTheBandAndIsMinimal) {
+  // Digital EI: zero at the continuous EI's touchdown frequencies, residual <= V (polygon of 8
+  // sides: <= 0.924 V) at 4 (Q + 1) + 1 frequencies between them. The 5 % band of the result is
+  // at least 98 % of the continuous one's (ours: wider in every case we looked at).
+  const unsigned seed = 4242;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> freq(0.5, 10.0), zeta(0.0, 0.15), per(5.0, 60.0);
+  const Family families[] = {Family::kEi, Family::kEi2, Family::kEi3};
+  for (int c = 0; c < 12; ++c) {
+    SCOPED_TRACE("seed " + std::to_string(seed) + " case " + std::to_string(c));
+    const Mode m{freq(rng), zeta(rng)};
+    const double dt = 1.0 / (m.frequency_hz * per(rng));
+    const Family fam = families[c % 3];
+    const DigitalShaper d = must(
+        design_digital(fam, {m}, MultiMode::kConvolve, spec_for(m), dt, DigitalMethod::kExact));
+    ASSERT_FALSE(d.steps.empty());
+    std::size_t touchdowns = 0, limited = 0;
+    for (const ConstraintCheck& chk : d.checks) {
+      EXPECT_LE(chk.residual, 1e-9) << chk.name;
+      touchdowns += chk.name.find("touchdown") != std::string::npos;
+      limited += chk.name.find("<= V") != std::string::npos;
+    }
+    EXPECT_GE(touchdowns, 2u);
+    EXPECT_GE(limited, static_cast<std::size_t>(4 * ((c % 3) + 2) + 1));  // + cutting planes
+    const auto cont = insensitivity(d.continuous->sequence, m.frequency_hz, m.zeta);
+    ASSERT_TRUE(cont.has_value());
+    ASSERT_TRUE(d.report[0].insensitivity.has_value()) << d.report[0].insensitivity_reason;
+    EXPECT_GE(d.report[0].insensitivity->width, 0.98 * cont->width);
+    EXPECT_LE(d.report[0].residual, 0.05 + 1e-9);
+    // Minimal: one step fewer is infeasible for the same constraints.
+    ASSERT_EQ(d.grid_constraints.size(), 1u);
+    const GridConstraints& gc = d.grid_constraints[0];
+    const GridFeasibility shorter = grid_feasibility(gc, dt, d.steps.back().step);
+    EXPECT_FALSE(shorter.feasible);
+    EXPECT_GT(shorter.residual_norm, 1e-9);
+  }
+}
+
 TEST(DigitalReport, CancelledFrequencyOfAStretchedShaper) {
   // A ZV shaper for 2 Hz evaluated as if designed for 2.2 Hz cancels 2 Hz: the 1-D minimiser
   // must find it to 1e-8 relative.
@@ -318,7 +358,9 @@ TEST(DigitalGrid, ReportStepsOfEq13) {
   // t = 0.1736 s, dt = 0.1: 0, floor(t/dt) = 1, 2, floor(2t/dt) = 3, 4.
   const ImpulseSequence zvd = design(Family::kZvd, spec_for({2.88, 0.0}))->sequence;
   EXPECT_EQ(report_digital_steps(zvd, 0.1), (std::vector<std::int64_t>{0, 1, 2, 3, 4}));
-  const GridConstraints gc{{{2.88, 0.0}}, 1};
+  GridConstraints gc;
+  gc.modes = {{2.88, 0.0}};
+  gc.derivatives = 1;
   EXPECT_FALSE(solve_on_steps(gc, 0.1, {0, 1, 2}).has_value());  // not square
 }
 
@@ -343,8 +385,10 @@ TEST(DigitalInput, RejectsBadDtAndUnsupportedFamilies) {
   // A grid too fine for the step limit.
   EXPECT_NE(message_of(call(Family::kZvd, 1e-7, DigitalMethod::kExact)).find("grid steps"),
             std::string::npos);
-  // exact re-solves zero-vibration constraints only.
-  const std::string ei = message_of(call(Family::kEi, 0.01, DigitalMethod::kExact));
+  // exact re-solves the positive families' constraints only; matrix the zero-vibration ones.
+  const std::string neg = message_of(call(Family::kNegZvd, 0.01, DigitalMethod::kExact));
+  EXPECT_NE(neg.find("family negzvd is not supported"), std::string::npos) << neg;
+  const std::string ei = message_of(call(Family::kEi, 0.01, DigitalMethod::kMatrix));
   EXPECT_NE(ei.find("family ei is not supported"), std::string::npos) << ei;
   EXPECT_NE(message_of(call(Family::kNegZv, 0.01, DigitalMethod::kMatrix)).find("negzv"),
             std::string::npos);

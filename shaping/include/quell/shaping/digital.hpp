@@ -17,7 +17,9 @@
 ///                0..N-1, unity gain, zero vibration and zero derivatives at every mode,
 ///                amplitudes >= 0, with the smallest N that is feasible (the digital scripts'
 ///                "reduce the number of impulses until no solution", solved as non-negative
-///                least squares with a Farkas certificate for every infeasible N).
+///                least squares with a Farkas certificate for every infeasible N). EI families:
+///                zero vibration at the continuous shaper's touchdown frequencies and residual
+///                <= V at frequencies sampled between them (polygon-linearised |.|).
 ///   matrix       the report's matrix-inversion method, Eqs. 13-20: each impulse time t_i > 0
 ///                replaced by floor(t_i/dt) and floor(t_i/dt) + 1 steps, amplitudes from the
 ///                square linear system (3 -> 5 impulses for ZVD, 5 -> 9 for the two-mode ZVD).
@@ -63,11 +65,20 @@ std::vector<GridImpulse> convolve_grid(const std::vector<GridImpulse>& a,
 std::vector<GridImpulse> to_grid(const ImpulseSequence& sequence, double dt_s, DigitalMethod method,
                                  const Mode& mode);
 
-/// The constraints of the zero-vibration families on the grid: unity gain, and for every mode
-/// zero vibration and zero derivatives 1..derivatives of the vibration vector.
+/// Constraints on the grid, all linear in the amplitudes: unity gain; for every mode in `modes`
+/// zero vibration and zero derivatives 1..derivatives of the vibration vector (the
+/// zero-vibration families); zero vibration at each of `zeros` (no derivatives); and residual
+/// <= vtol at each of `limited`, with |.| replaced by an inscribed regular polygon of `sides`
+/// half-planes (Re(R e^{-i 2 pi p / sides}) <= vtol cos(pi / sides)), so the limit holds at
+/// those frequencies exactly and may be exceeded between them (frequency sampling, FS.GMS).
+/// The EI families use zeros (the continuous shaper's touchdowns) and limited (samples between).
 struct GridConstraints {
   std::vector<Mode> modes;
   int derivatives = 0;  ///< 0 ZV, 1 ZVD, 2 ZVDD, 3 ZVDDD
+  std::vector<Mode> zeros;
+  std::vector<Mode> limited;
+  double vtol = 0.05;
+  int sides = 8;
 };
 
 /// Non-negative amplitudes on steps 0..steps-1 meeting the constraints, or proof that none
@@ -85,18 +96,22 @@ struct GridFeasibility {
 
 /// The scaled constraint matrix M (rows: gain; per mode and derivative order d: the cosine and
 /// sine parts of sum a_k (t_k/T)^d exp(-zeta w (T - t_k)) exp(i w_d t_k), T = (steps-1) dt_s)
-/// and right side b = (1, 0, ...), row-major, rows() = 1 + 2 (derivatives + 1) modes.
+/// and right side b = (1, 0, ...), row-major, rows() = 1 + 2 (derivatives + 1) modes; then two
+/// rows per zero, and last `inequalities` = sides x limited rows that are <= b (the others =).
 struct GridSystem {
   std::size_t rows = 0;
   std::size_t cols = 0;
+  std::size_t inequalities = 0;
   std::vector<double> m;  ///< row-major rows x cols
   std::vector<double> b;
 };
 GridSystem grid_system(const GridConstraints& constraints, double dt_s,
                        const std::vector<std::int64_t>& steps);
 
-/// Feasibility on the consecutive steps 0..steps-1. Throws std::invalid_argument for bad modes,
-/// derivatives outside [0, 3], dt_s not finite and > 0, or steps outside [1, kMaxGridSteps].
+/// Feasibility on the consecutive steps 0..steps-1 (inequalities get slack columns >= 0, which
+/// the certificate covers too). Throws std::invalid_argument for bad modes, derivatives outside
+/// [0, 3], vtol outside (0, 1), sides outside [4, 64], dt_s not finite and > 0, or steps
+/// outside [1, kMaxGridSteps].
 GridFeasibility grid_feasibility(const GridConstraints& constraints, double dt_s,
                                  std::int64_t steps);
 
@@ -104,15 +119,18 @@ GridFeasibility grid_feasibility(const GridConstraints& constraints, double dt_s
 inline constexpr std::int64_t kMaxGridSteps = 200000;
 
 /// The minimum-length exact digital shaper: the smallest N with grid_feasibility(N) feasible
-/// (feasibility grows with N, found by doubling then bisection), amplitudes polished on their
-/// support. Throws as grid_feasibility and when dt_s >= half the damped period of a mode; no
-/// solution when no N up to kMaxGridSteps is feasible.
+/// (feasibility grows with N: exponential search outwards from length_hint_s, by default the
+/// length of the convolved ZV^(derivatives+1) shapers, then bisection), amplitudes refined on
+/// their support. Throws as grid_feasibility, for length_hint_s not finite and > 0, and when
+/// dt_s >= half the damped period of a mode or zero; no solution when no N up to kMaxGridSteps
+/// is feasible.
 struct ExactDigital {
   std::vector<GridImpulse> steps;
   std::int64_t grid_steps = 0;  ///< N: the last step is N - 1
   int feasibility_solves = 0;   ///< how many N were tried
 };
-Expected<ExactDigital> exact_digital(const GridConstraints& constraints, double dt_s);
+Expected<ExactDigital> exact_digital(const GridConstraints& constraints, double dt_s,
+                                     std::optional<double> length_hint_s = std::nullopt);
 
 /// The report's Eq. 13 steps for a sequence: 0 for an impulse at t = 0, else floor(t/dt) and
 /// floor(t/dt) + 1 (duplicates merged), sorted.
@@ -156,6 +174,8 @@ struct DigitalShaper {
   std::optional<Shaper> continuous;
   std::vector<DigitalModeReport> report;
   std::vector<ConstraintCheck> checks;  ///< exact / matrix: every constraint, re-evaluated
+  /// exact / matrix: the grid problems solved (one per mode when convolved, else one).
+  std::vector<GridConstraints> grid_constraints;
 };
 
 /// Designs a shaper of `family` for `modes` (as design(family, modes, multi, spec)) and puts it
@@ -163,11 +183,12 @@ struct DigitalShaper {
 /// put on the grid by itself (split then preserves each mode's zero) and the grid sequences are
 /// convolved; multi = direct converts the direct continuous shaper (nearest, split, extrapolate,
 /// matrix) or solves every mode's constraints together on the grid (exact, any number of modes).
-/// exact and matrix take the zero-vibration families zv, zvd, zvdd, zvddd only; other families
-/// are refused (std::invalid_argument). Throws for bad input: as design(), dt_s not finite and
-/// > 0, dt_s >= half the damped period of a mode ("larger than the shaper can use"), or a grid
-/// longer than kMaxGridSteps; level in (0, 1). No solution when the continuous design or the
-/// grid problem has none. split rotates vibration vectors of the first mode (spec.mode).
+/// exact takes zv, zvd, zvdd, zvddd and the positive EI families (ei, ei2, ei3); matrix the
+/// zero-vibration ones only; other families are refused (std::invalid_argument). Throws for bad
+/// input: as design(), dt_s not finite and > 0, dt_s >= half the damped period of a mode ("larger
+/// than the shaper can use"), or a grid longer than kMaxGridSteps; level in (0, 1). No solution
+/// when the continuous design or the grid problem has none. split rotates vibration vectors of the
+/// first mode (spec.mode).
 Expected<DigitalShaper> design_digital(Family family, const std::vector<Mode>& modes,
                                        MultiMode multi, const ShaperSpec& spec, double dt_s,
                                        DigitalMethod method, double level = 0.05);
