@@ -24,6 +24,7 @@ struct DigitalArgs {
   double dt_s = 0.0;
   std::string method;
   double level = 0.05;
+  std::optional<int> fixed_bits;
   bool json = false;
 };
 
@@ -85,6 +86,21 @@ void run_digital(const DigitalArgs& a) {
                     {"steps", steps},
                     {"modes", per_mode},
                     {"continuous", continuous}};
+  std::optional<shaping::FixedPointSequence> fp;
+  if (a.fixed_bits) {
+    fp = shaping::to_fixed_point(d.steps, d.dt_s, *a.fixed_bits);
+    nlohmann::ordered_json res = nlohmann::ordered_json::array();
+    for (const auto& m : modes)
+      res.push_back(
+          {{"frequency_hz", m.frequency_hz},
+           {"zeta", m.zeta},
+           {"residual", shaping::residual_vibration(fp->sequence, m.frequency_hz, m.zeta)}});
+    doc["digital"]["fixed_point"] = {{"fraction_bits", fp->fraction_bits},
+                                     {"scale", std::int64_t{1} << fp->fraction_bits},
+                                     {"steps", fp->steps},
+                                     {"amplitudes", fp->amplitudes},
+                                     {"modes", res}};
+  }
   if (a.json) {
     print_json(doc);
     return;
@@ -108,6 +124,16 @@ void run_digital(const DigitalArgs& a) {
                 << format_number(r.insensitivity->width);
     else
       std::cout << ", no band at " << format_number(a.level);
+    std::cout << '\n';
+  }
+  if (fp) {
+    std::cout << "fixed point (amplitude x 2^" << fp->fraction_bits << "):";
+    for (std::size_t i = 0; i < fp->steps.size(); ++i)
+      std::cout << ' ' << fp->steps[i] << ':' << fp->amplitudes[i];
+    std::cout << "\n  residual";
+    for (const auto& m : modes)
+      std::cout << ' '
+                << format_number(shaping::residual_vibration(fp->sequence, m.frequency_hz, m.zeta));
     std::cout << '\n';
   }
 }
@@ -141,6 +167,9 @@ void add_digital_command(CLI::App& app) {
   digital->add_option("--humps", a->humps, "number of humps Q of the ei family");
   digital->add_option("--level", a->level, "vibration level of the insensitivity (fraction)")
       ->capture_default_str();
+  digital->add_option("--fixed-bits", a->fixed_bits,
+                      "also quantise the amplitudes to integers x 2^-B (gain kept exact; 1..30), "
+                      "as a fixed-point controller's table holds them");
   digital->add_flag("--json", a->json,
                     "print a quell.shaper/1 JSON document with a \"digital\" section");
   digital->callback([a] { run_digital(*a); });

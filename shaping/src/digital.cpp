@@ -244,6 +244,46 @@ ImpulseSequence from_grid(const std::vector<GridImpulse>& steps, double dt_s) {
   return ImpulseSequence(std::move(imps));
 }
 
+FixedPointSequence to_fixed_point(const std::vector<GridImpulse>& steps, double dt_s,
+                                  int fraction_bits) {
+  constexpr const char* kWhere = "shaping::to_fixed_point";
+  require_positive(kWhere, "dt_s", dt_s, "s");
+  if (fraction_bits < 1 || fraction_bits > 30)
+    fail_input(kWhere, "fraction_bits = " + std::to_string(fraction_bits) + " must be in [1, 30]");
+  if (steps.empty()) fail_input(kWhere, "steps is empty; a shaper needs at least 1 impulse");
+  const double scale = std::ldexp(1.0, fraction_bits);
+  double gain = 0;
+  for (const GridImpulse& g : steps) gain += g.amplitude;
+  std::vector<std::int64_t> q(steps.size());
+  std::vector<std::pair<double, std::size_t>> remainder(steps.size());
+  std::int64_t sum = 0;
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    const double x = steps[i].amplitude * scale;
+    q[i] = static_cast<std::int64_t>(std::floor(x));
+    remainder[i] = {x - std::floor(x), i};
+    sum += q[i];
+  }
+  std::int64_t missing = std::llround(gain * scale) - sum;  // in [0, size) by construction
+  std::stable_sort(remainder.begin(), remainder.end(),
+                   [](const auto& a, const auto& b) { return a.first > b.first; });
+  for (std::size_t k = 0; missing > 0 && k < remainder.size(); ++k, --missing)
+    ++q[remainder[k].second];
+  FixedPointSequence out;
+  out.fraction_bits = fraction_bits;
+  std::vector<GridImpulse> kept;
+  for (std::size_t i = 0; i < steps.size(); ++i)
+    if (q[i] != 0) {
+      out.steps.push_back(steps[i].step);
+      out.amplitudes.push_back(q[i]);
+      kept.push_back({steps[i].step, static_cast<double>(q[i]) / scale});
+    }
+  if (kept.empty())
+    fail_input(kWhere, "every amplitude quantises to 0 with fraction_bits = " +
+                           std::to_string(fraction_bits));
+  out.sequence = from_grid(kept, dt_s);
+  return out;
+}
+
 std::vector<GridImpulse> convolve_grid(const std::vector<GridImpulse>& a,
                                        const std::vector<GridImpulse>& b) {
   std::map<std::int64_t, double> acc;

@@ -1,6 +1,7 @@
 // End-to-end tests of `quell shaper digital`: JSON contract, the report's cases, exit codes.
 
 #include <cmath>
+#include <cstdint>
 #include <string>
 
 #include <gmock/gmock.h>
@@ -79,6 +80,23 @@ TEST(CliDigital, EveryMethodRunsAndTheOutputFeedsAnalyze) {
             bin + " shaper digital zvd --freq 2.88 --dt 0.1 --method split --json");
   ASSERT_EQ(chained.code, 0) << chained.err;
   EXPECT_LT(json::parse(chained.out)["residual"].get<double>(), 1e-12);
+}
+
+TEST(CliDigital, FixedPointTableKeepsTheGainInIntegers) {
+  const CliRun r =
+      quell("shaper digital zvd --freq 2.88 --dt 0.1 --method exact --fixed-bits 16 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json fp = json::parse(r.out)["digital"]["fixed_point"];
+  EXPECT_EQ(fp["scale"], 65536);
+  std::int64_t sum = 0;
+  for (const auto& a : fp["amplitudes"]) sum += a.get<std::int64_t>();
+  EXPECT_EQ(sum, 65536);
+  EXPECT_EQ(fp["steps"].size(), 5u);
+  EXPECT_LT(fp["modes"][0]["residual"].get<double>(), 5.0 / 65536);
+  const CliRun bad =
+      quell("shaper digital zvd --freq 2.88 --dt 0.1 --method exact --fixed-bits 40");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("fraction_bits = 40"));
 }
 
 TEST(CliDigital, BadInputExitsTwoNamingTheParameter) {

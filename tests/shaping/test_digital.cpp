@@ -364,6 +364,42 @@ TEST(DigitalGrid, ReportStepsOfEq13) {
   EXPECT_FALSE(solve_on_steps(gc, 0.1, {0, 1, 2}).has_value());  // not square
 }
 
+TEST(DigitalFixedPoint, GainExactErrorBelowOneUnit) {
+  const unsigned seed = 8;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> freq(0.5, 10.0), zeta(0.0, 0.2), per(5.0, 100.0);
+  for (int c = 0; c < 30; ++c) {
+    SCOPED_TRACE("seed " + std::to_string(seed) + " case " + std::to_string(c));
+    const Mode m{freq(rng), zeta(rng)};
+    const double dt = 1.0 / (m.frequency_hz * per(rng));
+    const DigitalShaper d =
+        must(design_digital(c % 2 ? Family::kZvd : Family::kEi, {m}, MultiMode::kConvolve,
+                            spec_for(m), dt, DigitalMethod::kExact));
+    for (int bits : {8, 12, 16}) {
+      const FixedPointSequence fp = to_fixed_point(d.steps, dt, bits);
+      std::int64_t sum = 0;
+      for (std::int64_t a : fp.amplitudes) sum += a;
+      EXPECT_EQ(sum, std::int64_t{1} << bits);  // unity gain exactly in integers
+      std::size_t j = 0;
+      for (const GridImpulse& g : d.steps) {
+        const double unit = std::ldexp(1.0, -bits);
+        if (j < fp.steps.size() && fp.steps[j] == g.step) {
+          EXPECT_LT(std::abs(static_cast<double>(fp.amplitudes[j]) * unit - g.amplitude), unit);
+          ++j;
+        } else {
+          EXPECT_LT(g.amplitude, unit);  // dropped: quantised to 0
+        }
+      }
+      // |R| moves by at most sum |delta a| < N units.
+      const double bound = static_cast<double>(d.steps.size()) * std::ldexp(1.0, -bits);
+      EXPECT_LE(residual_vibration(fp.sequence, m.frequency_hz, m.zeta),
+                residual_vibration(d.sequence, m.frequency_hz, m.zeta) + bound);
+    }
+  }
+  EXPECT_THROW(to_fixed_point({{0, 1.0}}, 0.01, 0), std::invalid_argument);
+  EXPECT_THROW(to_fixed_point({{0, 1e-6}, {1, -1e-6 + 1e-9}}, 0.01, 4), std::invalid_argument);
+}
+
 // ---- Bad input. ----
 
 TEST(DigitalInput, RejectsBadDtAndUnsupportedFamilies) {

@@ -141,6 +141,23 @@ std::vector<std::int64_t> report_digital_steps(const ImpulseSequence& sequence, 
 Expected<std::vector<GridImpulse>> solve_on_steps(const GridConstraints& constraints, double dt_s,
                                                   const std::vector<std::int64_t>& steps);
 
+/// A grid sequence in fixed point, as a controller's integer tables hold it (the report's LM628
+/// tables: time[j] in steps, amp[j] as a fraction of 2^bits).
+struct FixedPointSequence {
+  int fraction_bits = 16;
+  std::vector<std::int64_t> steps;       ///< step of each impulse
+  std::vector<std::int64_t> amplitudes;  ///< amplitude x 2^fraction_bits, integers
+  ImpulseSequence sequence;              ///< the quantised sequence on the time axis
+};
+
+/// Quantises amplitudes to multiples of 2^-fraction_bits keeping the gain exact: each amplitude
+/// is floored, and the units still missing to round(gain 2^bits) go to the largest remainders,
+/// so every amplitude moves by less than one unit and the integers sum to round(gain 2^bits).
+/// Impulses that quantise to 0 are dropped. Throws std::invalid_argument for fraction_bits
+/// outside [1, 30], dt_s not finite and > 0, an empty list, or nothing left after quantising.
+FixedPointSequence to_fixed_point(const std::vector<GridImpulse>& steps, double dt_s,
+                                  int fraction_bits);
+
 /// What a digital sequence does at one design mode.
 struct DigitalModeReport {
   Mode mode;
