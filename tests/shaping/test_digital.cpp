@@ -199,6 +199,80 @@ TEST(DigitalProperties, ExactMeetsConstraintsSitsOnTheGridAndIsMinimal) {
   std::printf("minimality certificates undecidable in double: %d of 60\n", undecided);
 }
 
+namespace {
+// Independent of the NNLS: by Caratheodory, M a = b has a solution a >= 0 on steps 0..n-1 iff one
+// exists on some `rows` of them (a basic solution). Enumerates every such subset, solves the square
+// system by Gaussian elimination with partial pivoting and returns the least negative amplitude of
+// the best basic solution that meets the system to 1e-9 (>= -tol means feasible).
+double best_basic_solution(const GridConstraints& gc, double dt, std::int64_t n) {
+  std::vector<std::int64_t> all(static_cast<std::size_t>(n));
+  for (std::int64_t k = 0; k < n; ++k) all[static_cast<std::size_t>(k)] = k;
+  const GridSystem full = grid_system(gc, dt, all);
+  const std::size_t r = full.rows;
+  double best = -1e300;
+  std::vector<std::size_t> pick(r);
+  for (std::size_t i = 0; i < r; ++i) pick[i] = i;
+  if (static_cast<std::size_t>(n) < r) return best;
+  while (true) {
+    std::vector<double> a(r * (r + 1));
+    for (std::size_t i = 0; i < r; ++i) {
+      for (std::size_t j = 0; j < r; ++j) a[i * (r + 1) + j] = full.m[i * full.cols + pick[j]];
+      a[i * (r + 1) + r] = full.b[i];
+    }
+    bool singular = false;
+    for (std::size_t c = 0; c < r && !singular; ++c) {
+      std::size_t p = c;
+      for (std::size_t i = c + 1; i < r; ++i)
+        if (std::abs(a[i * (r + 1) + c]) > std::abs(a[p * (r + 1) + c])) p = i;
+      if (std::abs(a[p * (r + 1) + c]) < 1e-13) {
+        singular = true;
+        break;
+      }
+      for (std::size_t j = 0; j <= r; ++j) std::swap(a[c * (r + 1) + j], a[p * (r + 1) + j]);
+      for (std::size_t i = 0; i < r; ++i)
+        if (i != c) {
+          const double f = a[i * (r + 1) + c] / a[c * (r + 1) + c];
+          for (std::size_t j = c; j <= r; ++j) a[i * (r + 1) + j] -= f * a[c * (r + 1) + j];
+        }
+    }
+    if (!singular) {
+      double least = 1e300;
+      for (std::size_t i = 0; i < r; ++i)
+        least = std::min(least, a[i * (r + 1) + r] / a[i * (r + 1) + i]);
+      best = std::max(best, least);
+    }
+    // next combination of r out of n
+    std::size_t i = r;
+    while (i > 0 && pick[i - 1] == static_cast<std::size_t>(n) - r + i - 1) --i;
+    if (i == 0) break;
+    ++pick[i - 1];
+    for (std::size_t j = i; j < r; ++j) pick[j] = pick[j - 1] + 1;
+  }
+  return best;
+}
+}  // namespace
+
+TEST(DigitalProperties, MinimumLengthAgreesWithBruteForceBasicSolutions) {
+  // Small grids (<= 40 steps), ZV (3 rows) and ZVD (5 rows): the exact N is the smallest N whose
+  // best basic solution is non-negative, found without the NNLS.
+  const unsigned seed = 77;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> freq(1.0, 10.0), zeta(0.0, 0.2), per(3.0, 16.0);
+  for (int c = 0; c < 24; ++c) {
+    SCOPED_TRACE("seed " + std::to_string(seed) + " case " + std::to_string(c));
+    const Mode m{freq(rng), zeta(rng)};
+    const double dt = 1.0 / (m.frequency_hz * per(rng));
+    const Family fam = c % 2 ? Family::kZvd : Family::kZv;
+    const DigitalShaper d = must(
+        design_digital(fam, {m}, MultiMode::kConvolve, spec_for(m), dt, DigitalMethod::kExact));
+    const std::int64_t n = d.steps.back().step + 1;
+    ASSERT_LE(n, 40);
+    const GridConstraints& gc = d.grid_constraints.at(0);
+    EXPECT_GE(best_basic_solution(gc, dt, n), -1e-12);
+    EXPECT_LT(best_basic_solution(gc, dt, n - 1), -1e-12);
+  }
+}
+
 TEST(DigitalProperties, SplitKeepsZeroVibrationAndExtrapolateKeepsGainAndCentroid) {
   const unsigned seed = 99;
   std::mt19937 rng(seed);
