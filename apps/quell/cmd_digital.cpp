@@ -123,7 +123,8 @@ void run_digital(const DigitalArgs& a) {
       std::cout << ", insensitivity at " << format_number(a.level) << " "
                 << format_number(r.insensitivity->width);
     else
-      std::cout << ", no band at " << format_number(a.level);
+      std::cout << ", no band at " << format_number(a.level) << " (" << r.insensitivity_reason
+                << ')';
     std::cout << '\n';
   }
   if (fp) {
