@@ -151,7 +151,8 @@ void add_digital_command(CLI::App& app) {
   digital->add_option("--dt", a->dt_s, "controller sample period, s (> 0)")->required();
   digital
       ->add_option("--method", a->method,
-                   "nearest (move to the nearest step), split (Murphy-Watanabe, renormalised), "
+                   "nearest (move to the nearest step), respace (evenly spaced shapers: round the "
+                   "spacing), split (Murphy-Watanabe, renormalised), "
                    "extrapolate (Rappole's linear split), exact (minimum-length grid solution of "
                    "the constraints; zv..zvddd, ei, ei2, ei3), matrix (report Eqs. 13-20; "
                    "zv..zvddd)")

@@ -19,7 +19,8 @@ struct NamedMethod {
   DigitalMethod method;
   std::string_view name;
 };
-constexpr std::array<NamedMethod, 5> kMethodNames{{{DigitalMethod::kNearest, "nearest"},
+constexpr std::array<NamedMethod, 6> kMethodNames{{{DigitalMethod::kNearest, "nearest"},
+                                                   {DigitalMethod::kRespace, "respace"},
                                                    {DigitalMethod::kSplit, "split"},
                                                    {DigitalMethod::kExtrapolate, "extrapolate"},
                                                    {DigitalMethod::kExact, "exact"},
@@ -314,6 +315,25 @@ std::vector<GridImpulse> to_grid(const ImpulseSequence& sequence, double dt_s, D
   }
   constexpr double kOnStep = 1e-9;  // fraction of a step that counts as on the step
   std::map<std::int64_t, double> acc;
+  if (method == DigitalMethod::kRespace) {
+    // Evenly spaced impulses keep their pattern: spacing tau -> round(tau / dt) steps (>= 1).
+    if (sequence.size() < 2) return {{0, sequence[0].amplitude}};
+    const double t0 = sequence[0].time_s, tau = sequence[1].time_s - t0;
+    const auto steps = std::max<std::int64_t>(1, std::llround(tau / dt_s));
+    for (const Impulse& imp : sequence.impulses()) {
+      const double units = (imp.time_s - t0) / tau;
+      if (std::abs(units - std::round(units)) > 1e-9)
+        fail_input(kWhere, "method = respace needs evenly spaced impulses; the impulse at " +
+                               format_number(imp.time_s) +
+                               " s is not a multiple of the first "
+                               "spacing " +
+                               format_number(tau) +
+                               " s (use nearest, split or "
+                               "extrapolate)");
+      acc[std::llround(t0 / dt_s) + std::llround(units) * steps] += imp.amplitude;
+    }
+    return from_map(acc);
+  }
   for (const Impulse& imp : sequence.impulses()) {
     const double q = imp.time_s / dt_s;
     if (method == DigitalMethod::kNearest) {

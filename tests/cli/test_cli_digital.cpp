@@ -62,7 +62,7 @@ TEST(CliDigital, RotaryTableLengths) {
 }
 
 TEST(CliDigital, EveryMethodRunsAndTheOutputFeedsAnalyze) {
-  for (const char* method : {"nearest", "split", "extrapolate", "exact", "matrix"}) {
+  for (const char* method : {"nearest", "respace", "split", "extrapolate", "exact", "matrix"}) {
     const CliRun r = quell(std::string("shaper digital zvd --freq 2.88 --dt 0.1 --method ") +
                            method + " --json");
     ASSERT_EQ(r.code, 0) << method << ": " << r.err;

@@ -112,6 +112,29 @@ TEST(DigitalReportCase, EachMethodAsTheReportDescribesIt) {
   EXPECT_LT(extrap.report[0].residual, 0.08);
 }
 
+TEST(DigitalReportCase, RespacingKeepsTheInsensitivity) {
+  // "The sequence found by changing the time spacing of the three-impulse sequence has good
+  // insensitivity to modeling errors, but no longer eliminates the desired frequency": spacing
+  // 0.1736 s -> 2 steps (0.2 s), so it cancels 2.88 * 0.1736 / 0.2 = 2.5 Hz exactly with the
+  // continuous ZVD's insensitivity 0.2871 around it.
+  const Mode m{2.88, 0.0};
+  const DigitalShaper d = must(design_digital(Family::kZvd, {m}, MultiMode::kConvolve, spec_for(m),
+                                              0.1, DigitalMethod::kRespace));
+  ASSERT_EQ(d.steps.size(), 3u);
+  EXPECT_EQ(d.steps[1].step, 2);
+  EXPECT_EQ(d.steps[2].step, 4);
+  EXPECT_NEAR(d.report[0].cancelled_frequency_hz, 2.5, 1e-6);
+  const auto cont = insensitivity(d.continuous->sequence, m.frequency_hz, m.zeta);
+  ASSERT_TRUE(d.report[0].insensitivity_at_cancelled.has_value());
+  EXPECT_NEAR(d.report[0].insensitivity_at_cancelled->width, cont->width, 1e-6);
+  EXPECT_FALSE(d.report[0].insensitivity.has_value());  // 2.88 Hz itself is no longer cancelled
+  // Uneven sequences are refused.
+  const Mode dm{2.0, 0.1};
+  EXPECT_THROW((void)design_digital(Family::kEi, {dm}, MultiMode::kConvolve, spec_for(dm), 0.01,
+                                    DigitalMethod::kRespace),
+               std::invalid_argument);
+}
+
 // ---- Rotary table (FIGS. 41-45, Table 10): 2.34 Hz zeta 0.10 and 3.90 Hz zeta 0.01 at 250 Hz.
 // ----
 
@@ -338,8 +361,8 @@ TEST(DigitalProperties, EveryMethodTendsToTheContinuousShaperAsDtShrinks) {
     const Family fam = c % 2 == 0 ? Family::kZv : Family::kZvd;
     const Shaper s = *design(fam, spec_for(m));
     for (DigitalMethod method :
-         {DigitalMethod::kNearest, DigitalMethod::kSplit, DigitalMethod::kExtrapolate,
-          DigitalMethod::kExact, DigitalMethod::kMatrix}) {
+         {DigitalMethod::kNearest, DigitalMethod::kRespace, DigitalMethod::kSplit,
+          DigitalMethod::kExtrapolate, DigitalMethod::kExact, DigitalMethod::kMatrix}) {
       SCOPED_TRACE(std::string(to_string(method)));
       for (double per : {20.0, 80.0, 320.0, 1280.0}) {
         const double dt = 1.0 / (m.frequency_hz * per);
@@ -502,7 +525,7 @@ TEST(DigitalInput, RejectsBadDtAndUnsupportedFamilies) {
   EXPECT_NE(ei.find("family ei is not supported"), std::string::npos) << ei;
   EXPECT_NE(message_of(call(Family::kNegZv, 0.01, DigitalMethod::kMatrix)).find("negzv"),
             std::string::npos);
-  EXPECT_NE(message_of([] { (void)parse_digital_method("round"); }).find("nearest, split"),
+  EXPECT_NE(message_of([] { (void)parse_digital_method("round"); }).find("nearest, respace, split"),
             std::string::npos);
   EXPECT_EQ(parse_digital_method("extrapolate"), DigitalMethod::kExtrapolate);
 }

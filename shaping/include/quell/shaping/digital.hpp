@@ -2,10 +2,14 @@
 /// Digital shapers: impulse sequences on a controller's time grid t = k dt (report "Input
 /// Shapers for Digital Systems", Eqs. 13-20, FIGS. 38-40; Appendix A scripts ZV-DIG, 2-DIG).
 ///
-/// A shaper designed in continuous time has impulses between the grid points. Five ways to put
+/// A shaper designed in continuous time has impulses between the grid points. Six ways to put
 /// it on the grid (DigitalMethod):
 ///   nearest      each impulse to the nearest step (equal steps merged). Keeps the shape of the
-///                sensitivity curve but shifts the cancelled frequency.
+///                sensitivity curve for fine grids but shifts the cancelled frequency.
+///   respace      evenly spaced impulses (ZV..ZVDDD, undamped EI): the spacing rounded to a whole
+///                number of steps, every impulse keeping its place in the pattern: the same
+///                shaper for a shifted frequency, so its insensitivity is kept exactly (the
+///                report's "changing the time spacing", FIG. 39). Refuses uneven sequences.
 ///   split        Murphy-Watanabe: each impulse between steps k and k+1 split over both so that
 ///                its vibration vector at the design mode is unchanged (a graphical vector
 ///                decomposition), then all amplitudes scaled to unity gain (the split alone
@@ -38,8 +42,8 @@
 
 namespace quell::shaping {
 
-enum class DigitalMethod { kNearest, kSplit, kExtrapolate, kExact, kMatrix };
-/// "nearest", "split", "extrapolate", "exact", "matrix".
+enum class DigitalMethod { kNearest, kRespace, kSplit, kExtrapolate, kExact, kMatrix };
+/// "nearest", "respace", "split", "extrapolate", "exact", "matrix".
 std::string_view to_string(DigitalMethod method);
 /// Parses a method name; throws std::invalid_argument naming the value and the allowed names.
 DigitalMethod parse_digital_method(std::string_view name);
@@ -58,10 +62,11 @@ ImpulseSequence from_grid(const std::vector<GridImpulse>& steps, double dt_s);
 std::vector<GridImpulse> convolve_grid(const std::vector<GridImpulse>& a,
                                        const std::vector<GridImpulse>& b);
 
-/// Puts a continuous sequence on the grid by nearest, split or extrapolate (throws for exact
-/// and matrix, which need the constraints). `mode` is the mode whose vibration vector split
-/// preserves; it requires dt_s < half the mode's damped period. Throws std::invalid_argument for
-/// dt_s not finite and > 0 or a sequence needing more than kMaxGridSteps steps.
+/// Puts a continuous sequence on the grid by nearest, respace, split or extrapolate (throws for
+/// exact and matrix, which need the constraints; respace throws for uneven spacing). `mode` is the
+/// mode whose vibration vector split preserves; it requires dt_s < half the mode's damped period.
+/// Throws std::invalid_argument for dt_s not finite and > 0 or a sequence needing more than
+/// kMaxGridSteps steps.
 std::vector<GridImpulse> to_grid(const ImpulseSequence& sequence, double dt_s, DigitalMethod method,
                                  const Mode& mode);
 
