@@ -21,9 +21,11 @@
 ///                0..N-1, unity gain, zero vibration and zero derivatives at every mode,
 ///                amplitudes >= 0, with the smallest N that is feasible (the digital scripts'
 ///                "reduce the number of impulses until no solution", solved as non-negative
-///                least squares with a Farkas certificate for every infeasible N). EI families:
+///                least squares; an infeasible N returns its residual as a Farkas certificate,
+///                conclusive in floating point unless the residual is tiny). EI families:
 ///                zero vibration at the continuous shaper's touchdown frequencies and residual
-///                <= V at frequencies sampled between them (polygon-linearised |.|).
+///                <= V at frequencies sampled between them (polygon-linearised |.|), plus every
+///                peak above V found between samples (cutting planes).
 ///   matrix       the report's matrix-inversion method, Eqs. 13-20: each impulse time t_i > 0
 ///                replaced by floor(t_i/dt) and floor(t_i/dt) + 1 steps, amplitudes from the
 ///                square linear system (3 -> 5 impulses for ZVD, 5 -> 9 for the two-mode ZVD).
