@@ -428,6 +428,25 @@ TEST(DigitalProperties, ExactEiKeepsTouchdownsAndTheBandAndIsMinimal) {
   }
 }
 
+TEST(DigitalProperties, ExactEiForTwoModesTogetherAndConvolved) {
+  const std::vector<Mode> modes{{2.0, 0.05}, {3.5, 0.05}};
+  const DigitalShaper direct = must(design_digital(
+      Family::kEi, modes, MultiMode::kDirect, spec_for(modes[0]), 0.01, DigitalMethod::kExact));
+  const DigitalShaper conv = must(design_digital(Family::kEi, modes, MultiMode::kConvolve,
+                                                 spec_for(modes[0]), 0.01, DigitalMethod::kExact));
+  for (const DigitalShaper* d : {&direct, &conv}) {
+    for (const ConstraintCheck& c : d->checks) EXPECT_LE(c.residual, 1e-9) << c.name;
+    for (const DigitalModeReport& r : d->report) {
+      EXPECT_LE(r.residual, 0.05 + 1e-9);
+      EXPECT_TRUE(r.insensitivity.has_value());
+    }
+  }
+  EXPECT_EQ(direct.grid_constraints.size(), 1u);
+  EXPECT_EQ(conv.grid_constraints.size(), 2u);
+  // Solving both modes together is shorter than convolving (ours: 0.75 s vs 0.83 s).
+  EXPECT_LT(direct.sequence.duration_s(), conv.sequence.duration_s());
+}
+
 TEST(DigitalReport, CancelledFrequencyOfAStretchedShaper) {
   // A ZV shaper for 2 Hz evaluated as if designed for 2.2 Hz cancels 2 Hz: the 1-D minimiser
   // must find it to 1e-8 relative.
