@@ -4,5 +4,6 @@ quell_add_module(shaping
           src/constrained.cpp
           src/band.cpp
           src/cap.cpp
+          src/digital.cpp
   DEPENDS quell::core
   PRIVATE_DEPENDS Eigen3::Eigen NLopt::nlopt)

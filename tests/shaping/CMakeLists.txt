@@ -3,5 +3,6 @@ quell_add_test(test_shaping
           test_apply.cpp test_negative.cpp test_multi_mode.cpp test_lowpass.cpp
           test_square_jacobian.cpp
           test_band.cpp
+          test_digital.cpp
   LIBS quell::shaping Eigen3::Eigen)
 quell_add_test(test_cap SOURCES test_cap.cpp LIBS quell::shaping quell::dynamics)
