@@ -1,8 +1,10 @@
 #include "quell/shaping/analysis.hpp"
 
 #include <cmath>
+#include <functional>
 #include <string>
 
+#include "quell/core/search.hpp"
 #include "quell/core/units.hpp"
 #include "quell/core/validate.hpp"
 
@@ -122,29 +124,12 @@ BandPeak band_peak(const ImpulseSequence& seq, double zeta, double f_lo_hz, doub
     const double right = k == last ? -1.0 : scan[k + 1].residual;
     if (!(scan[k].residual >= left && scan[k].residual >= right)) continue;
     // Golden-section search on the bracket around the sampled maximum.
-    double a = scan[k == 0 ? 0 : k - 1].frequency_hz,
-           b = scan[k == last ? last : k + 1].frequency_hz;
-    constexpr double kGolden = 0.6180339887498949;
-    double c = b - kGolden * (b - a), d = a + kGolden * (b - a);
-    double fc = at(c), fd = at(d);
-    while (b - a > 1e-12 * b) {
-      if (fc >= fd) {
-        b = d;
-        d = c;
-        fd = fc;
-        c = b - kGolden * (b - a);
-        fc = at(c);
-      } else {
-        a = c;
-        c = d;
-        fc = fd;
-        d = a + kGolden * (b - a);
-        fd = at(d);
-      }
-    }
+    const double a = scan[k == 0 ? 0 : k - 1].frequency_hz;
+    const double b = scan[k == last ? last : k + 1].frequency_hz;
+    const double top = golden_section_min([&](double f) { return -at(f); }, a, b, 1e-12);
     SensitivityPoint best = scan[k];
-    const double mid = 0.5 * (a + b), fm = at(mid);
-    if (fm > best.residual) best = {mid, fm};
+    const double ft = at(top);
+    if (ft > best.residual) best = {top, ft};
     out.maxima.push_back(best);
     if (best.residual > out.residual) {
       out.residual = best.residual;
@@ -159,18 +144,22 @@ Expected<InsensitivityBand> insensitivity(const ImpulseSequence& seq, double fre
   constexpr const char* kWhere = "shaping::insensitivity";
   validate_mode(kWhere, frequency_hz, zeta);
   require_in_range(kWhere, "level", level, 0.0, false, 1.0, false);
+  const double w = rad_per_s(frequency_hz);
+  const double g = std::abs(seq.gain());
+  return band_of([&](double ratio) { return unnormalised_residual(seq, w * ratio, zeta) / g; },
+                 level);
+}
+
+Expected<InsensitivityBand> band_of(const std::function<double(double)>& residual_at_ratio,
+                                    double level) {
   constexpr double kSlack = 1e-9;
   constexpr double kStep = 1e-3;
   constexpr double kMaxRatio = 100.0;
-  const double w = rad_per_s(frequency_hz);
-  const double g = std::abs(seq.gain());
-  auto inside = [&](double ratio) {
-    return unnormalised_residual(seq, w * ratio, zeta) / g <= level + kSlack;
-  };
+  auto inside = [&](double ratio) { return residual_at_ratio(ratio) <= level + kSlack; };
   if (!inside(1.0))
     return no_solution("residual vibration at the modelling frequency is " +
-                       format_number(unnormalised_residual(seq, w, zeta) / g) +
-                       ", above the level " + format_number(level) + ": there is no band");
+                       format_number(residual_at_ratio(1.0)) + ", above the level " +
+                       format_number(level) + ": there is no band");
   // Finds the edge between an inside ratio `in` and an outside ratio `out` by bisection.
   auto bisect = [&](double in, double out) {
     for (int it = 0; it < 200 && std::abs(out - in) > 1e-12; ++it) {
@@ -183,7 +172,7 @@ Expected<InsensitivityBand> insensitivity(const ImpulseSequence& seq, double fre
   while (true) {
     const double next = lo - kStep;
     if (next <= 0.0) {
-      lo = bisect(lo, 0.0);  // residual at zero frequency is 1 (unity gain): always outside
+      lo = bisect(lo, 0.0);  // the band cannot reach zero frequency
       break;
     }
     if (!inside(next)) {

@@ -539,28 +539,9 @@ Expected<InsensitivityBand> cap_insensitivity(const CapShaper& shaper, double le
   constexpr const char* kBand = "shaping::cap_insensitivity";
   require_in_range(kBand, "level", level, 0.0, false, 1.0, false);
   const double w = omega(shaper.spec);
-  auto inside = [&](double r) { return vib(shaper.switches, r * w).mag() <= level + 1e-9; };
-  if (!inside(1.0))
-    return no_solution("residual vibration at the mode is " +
-                       format_number(vib(shaper.switches, w).mag()) + ", above the level " +
-                       format_number(level));
-  // Walks from the mode in steps of 1e-3 until outside, then bisects the last step.
-  auto edge = [&](double dir) -> std::optional<double> {
-    double in = 1.0;
-    while (inside(in + 1e-3 * dir)) {
-      in += 1e-3 * dir;
-      if (in <= 1e-3 || in > 100.0) return std::nullopt;
-    }
-    double out = in + 1e-3 * dir;
-    while (std::abs(out - in) > 1e-12) {
-      const double mid = 0.5 * (in + out);
-      (inside(mid) ? in : out) = mid;
-    }
-    return 0.5 * (in + out);
-  };
-  const auto lo = edge(-1.0), hi = edge(1.0);
-  if (!lo || !hi) return no_solution("the band at level " + format_number(level) + " is unbounded");
-  return InsensitivityBand{level, *lo, *hi, *hi - *lo};
+  // The switch amplitudes sum to zero, so ImpulseSequence cannot hold them; the band walk
+  // is analysis's, on this residual.
+  return band_of([&](double r) { return vib(shaper.switches, r * w).mag(); }, level);
 }
 
 }  // namespace quell::shaping

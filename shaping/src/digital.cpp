@@ -8,6 +8,7 @@
 
 #include <Eigen/Dense>
 
+#include "quell/core/search.hpp"
 #include "quell/core/units.hpp"
 #include "quell/core/validate.hpp"
 
@@ -184,31 +185,6 @@ void add_check(std::vector<ConstraintCheck>& out, std::string name, double value
                bool limit = false) {
   const double r = limit ? std::max(0.0, value - target) : std::abs(value - target);
   out.push_back({std::move(name), value, target, r});
-}
-
-// Golden-section minimisation of f on [lo, hi].
-template <class F>
-double golden_min(F f, double lo, double hi, double rel_tol) {
-  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
-  double a = lo, b = hi;
-  double c = b - g * (b - a), d = a + g * (b - a);
-  double fc = f(c), fd = f(d);
-  for (int it = 0; it < 200 && (b - a) > rel_tol * std::abs(0.5 * (a + b)); ++it) {
-    if (fc <= fd) {
-      b = d;
-      d = c;
-      fd = fc;
-      c = b - g * (b - a);
-      fc = f(c);
-    } else {
-      a = c;
-      c = d;
-      fc = fd;
-      d = a + g * (b - a);
-      fd = f(d);
-    }
-  }
-  return fc <= fd ? c : d;
 }
 
 }  // namespace
@@ -602,7 +578,7 @@ std::vector<std::pair<double, double>> scan_minima(const ImpulseSequence& sequen
   std::vector<std::pair<double, double>> minima;
   for (std::size_t k = 1; k + 1 < kScan; ++k)
     if (v[k] <= v[k - 1] && v[k] <= v[k + 1]) {
-      const double x = golden_min(at, f[k - 1], f[k + 1], 1e-10);
+      const double x = golden_section_min(at, f[k - 1], f[k + 1], 1e-10);
       minima.emplace_back(x, at(x));
     }
   if (v.front() < v[1]) minima.emplace_back(f.front(), v.front());

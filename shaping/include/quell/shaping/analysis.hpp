@@ -5,6 +5,7 @@
 
 #include <complex>
 #include <cstddef>
+#include <functional>
 #include <vector>
 
 #include "quell/core/expected.hpp"
@@ -76,6 +77,13 @@ struct InsensitivityBand {
 /// or the band is not bounded by a ratio of 100 above.
 Expected<InsensitivityBand> insensitivity(const ImpulseSequence& seq, double frequency_hz,
                                           double zeta, double level = 0.05);
+
+/// The band walk behind insensitivity() for any residual function of the frequency ratio
+/// (for sequences ImpulseSequence cannot hold, such as the zero-gain switch sequences of
+/// constant-amplitude shapers): the connected band around ratio 1 where residual <= level
+/// (+1e-9), same steps, bisection and "no solution" cases.
+Expected<InsensitivityBand> band_of(const std::function<double(double)>& residual_at_ratio,
+                                    double level);
 
 /// One vector of a vector diagram (report "Vector Diagrams", "The Effects of Damping").
 struct DiagramVector {
