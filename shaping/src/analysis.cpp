@@ -15,22 +15,28 @@ void validate_mode(const char* where, double frequency_hz, double zeta) {
   require_damping(where, "zeta", zeta);
 }
 
-// exp(-zeta w t_n) |sum A_i exp(zeta w t_i) exp(i w_d t_i)|, written with the exponent
-// referred to t_n so that it never overflows for long sequences or high damping.
+// exp(-zeta w t_n) |sum A_i exp(zeta w t_i) exp(i w_d t_i)| for w in rad/s.
 double unnormalised_residual(const ImpulseSequence& seq, double w, double zeta) {
-  const double wd = w * std::sqrt(1.0 - zeta * zeta);
-  const double tn = seq.last_time_s();
-  double c = 0.0;
-  double s = 0.0;
-  for (const Impulse& imp : seq.impulses()) {
-    const double decay = std::exp(-zeta * w * (tn - imp.time_s));
-    c += imp.amplitude * decay * std::cos(wd * imp.time_s);
-    s += imp.amplitude * decay * std::sin(wd * imp.time_s);
-  }
-  return std::hypot(c, s);
+  return std::abs(vibration_vector(seq.impulses(), w / kTwoPi, zeta, seq.last_time_s()));
 }
 
 }  // namespace
+
+std::complex<double> vibration_vector(std::span<const Impulse> impulses, double frequency_hz,
+                                      double zeta, double t_ref_s) {
+  // The exponent is referred to t_ref so that it never overflows for long sequences or high
+  // damping (every t_i <= t_ref in use).
+  const double w = rad_per_s(frequency_hz);
+  const double wd = w * std::sqrt(1.0 - zeta * zeta);
+  double c = 0.0;
+  double s = 0.0;
+  for (const Impulse& imp : impulses) {
+    const double decay = std::exp(-zeta * w * (t_ref_s - imp.time_s));
+    c += imp.amplitude * decay * std::cos(wd * imp.time_s);
+    s += imp.amplitude * decay * std::sin(wd * imp.time_s);
+  }
+  return {c, s};
+}
 
 double residual_vibration(const ImpulseSequence& seq, double frequency_hz, double zeta) {
   validate_mode("shaping::residual_vibration", frequency_hz, zeta);

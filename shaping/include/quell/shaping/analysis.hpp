@@ -5,6 +5,7 @@
 
 #include <complex>
 #include <cstddef>
+#include <span>
 #include <vector>
 
 #include "quell/core/expected.hpp"
@@ -23,6 +24,16 @@ double residual_vibration(const ImpulseSequence& seq, double frequency_hz, doubl
 /// Used by the sensitivity curve and the design engine's checks.
 void residual_vibration(const ImpulseSequence& seq, const double* frequency_hz, std::size_t count,
                         double zeta, double* residual_out);
+
+/// The vibration vector of impulses of any total gain (also 0, as for the acceleration steps
+/// of a rest-to-rest move), referred to the time t_ref_s (s):
+///   R = sum A_i exp(-zeta w (t_ref - t_i)) exp(i w_d t_i),  w = 2 pi frequency_hz,
+///   w_d = w sqrt(1 - zeta^2).
+/// |R| is the ringing amplitude at t_ref relative to the initial ringing of a unit impulse (or
+/// step) at t = 0; residual_vibration() is |R| at t_ref = t_n divided by the gain. The one
+/// implementation of the sum. Not validated (callers check frequency_hz > 0, zeta in [0, 1)).
+std::complex<double> vibration_vector(std::span<const Impulse> impulses, double frequency_hz,
+                                      double zeta, double t_ref_s);
 
 /// Slope of the residual vibration with frequency, f dV/df (dimensionless), computed
 /// analytically; zero at a hump of the sensitivity curve. Same validation as above.
