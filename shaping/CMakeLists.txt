@@ -1,5 +1,6 @@
 quell_add_module(shaping
   SOURCES src/impulse_sequence.cpp src/analysis.cpp src/closed_form.cpp src/square_solver.cpp src/hump_ei.cpp src/negative.cpp src/multi_mode.cpp src/lowpass.cpp
           src/design.cpp src/apply.cpp
+          src/streaming.cpp
   DEPENDS quell::core
   PRIVATE_DEPENDS Eigen3::Eigen)

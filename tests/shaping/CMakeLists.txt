@@ -2,4 +2,5 @@ quell_add_test(test_shaping
   SOURCES test_impulse_sequence.cpp test_analysis.cpp test_closed_form.cpp test_hump_ei.cpp
           test_apply.cpp test_negative.cpp test_multi_mode.cpp test_lowpass.cpp
           test_square_jacobian.cpp
+          test_streaming.cpp
   LIBS quell::shaping)
