@@ -2,4 +2,6 @@
 # metrics (report CR-189439, "Tuning Trapezoidal, S-Curve, and Parabolic Profiles").
 quell_add_module(profiles
   SOURCES src/profile.cpp
-  DEPENDS quell::core)
+          src/vibration.cpp
+          src/tuning.cpp
+  DEPENDS quell::core quell::shaping)
