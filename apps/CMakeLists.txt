@@ -1,6 +1,7 @@
 add_executable(quell
   quell/main.cpp quell/cmd_shaper.cpp quell/cmd_profile.cpp quell/cmd_evaluate.cpp
-  quell/cmd_demo.cpp quell/study_output.cpp)
+  quell/cmd_demo.cpp quell/study_output.cpp
+  quell/cmd_stream.cpp)
 target_link_libraries(quell PRIVATE quell::io quell::evaluation quell::profiles quell::shaping
                                     CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(quell PRIVATE -Wall -Wextra)

@@ -1,4 +1,6 @@
 // quell profile KIND: a rest-to-rest move and the report's vibration metrics.
+// quell profile predict KIND: its residual vibration at a mode and sensitivity curve.
+// quell profile tune KIND: the shortest move within the limits that leaves no vibration at f.
 
 #include <cmath>
 #include <iostream>
@@ -7,7 +9,10 @@
 #include "common.hpp"
 #include "quell/core/validate.hpp"
 #include "quell/io/csv.hpp"
+#include "quell/io/svg_plot.hpp"
 #include "quell/profiles/profile.hpp"
+#include "quell/profiles/tuning.hpp"
+#include "quell/profiles/vibration.hpp"
 
 namespace quell::cli {
 
@@ -15,9 +20,9 @@ namespace {
 
 struct ProfileArgs {
   std::string kind;
-  double distance_m = 0.0;
-  double v_max = 0.0;
-  double a_max = 0.0;
+  std::optional<double> distance_m;
+  std::optional<double> v_max;
+  std::optional<double> a_max;
   std::optional<double> jerk;
   std::optional<double> freq_hz;
   bool json = false;
@@ -25,10 +30,40 @@ struct ProfileArgs {
   double rate_hz = 1000.0;
 };
 
+/// The value of an option that `quell profile KIND` requires (checked here, not by CLI11, so
+/// that `quell profile predict|tune` need not give it to the parent command).
+double required(const std::optional<double>& v, const char* option) {
+  if (!v) fail_input("quell profile", std::string(option) + " is required");
+  return *v;
+}
+
+/// "trapezoid" is accepted for "trapezoidal" (the report's word).
+profiles::ProfileKind parse_kind(const std::string& text) {
+  return profiles::parse_profile_kind(text == "trapezoid" ? "trapezoidal" : text);
+}
+
+nlohmann::ordered_json metrics_json(const profiles::Metrics& m) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  const auto put = [&](const char* name, const std::optional<double>& v) {
+    if (v) j[name] = *v;
+  };
+  put("m0", m.m0);
+  put("m1", m.m1);
+  put("m2", m.m2);
+  put("n1", m.n1);
+  put("n2", m.n2);
+  return j;
+}
+
 void run_profile(const ProfileArgs& a) {
-  const profiles::ProfileKind kind = profiles::parse_profile_kind(a.kind);
-  const profiles::MoveProfile p =
-      profiles::MoveProfile::make(kind, a.distance_m, {a.v_max, a.a_max, a.jerk});
+  if (a.kind.empty())
+    fail_input("quell profile",
+               "KIND (trapezoidal, scurve or parabolic) is required, or use `quell profile "
+               "predict|tune KIND`");
+  const profiles::ProfileKind kind = parse_kind(a.kind);
+  const profiles::MoveProfile p = profiles::MoveProfile::make(
+      kind, required(a.distance_m, "--distance"),
+      {required(a.v_max, "--vmax"), required(a.a_max, "--amax"), a.jerk});
   nlohmann::ordered_json doc{{"schema", "quell.profile/1"},
                              {"kind", std::string(profiles::to_string(kind))},
                              {"distance_m", p.distance_m()},
@@ -41,16 +76,8 @@ void run_profile(const ProfileArgs& a) {
   for (const auto& e : p.event_times()) events[std::string(e.name) + "_s"] = e.time_s;
   doc["event_times"] = events;
   if (a.freq_hz) {
-    const profiles::Metrics m = p.metrics(*a.freq_hz);
     nlohmann::ordered_json metrics{{"frequency_hz", *a.freq_hz}};
-    auto put = [&](const char* name, const std::optional<double>& v) {
-      if (v) metrics[name] = *v;
-    };
-    put("m0", m.m0);
-    put("m1", m.m1);
-    put("m2", m.m2);
-    put("n1", m.n1);
-    put("n2", m.n2);
+    metrics.update(metrics_json(p.metrics(*a.freq_hz)));
     doc["metrics"] = metrics;
   }
   if (a.csv) {
@@ -81,22 +108,180 @@ void run_profile(const ProfileArgs& a) {
   if (doc.contains("metrics")) std::cout << "metrics " << doc["metrics"].dump() << '\n';
 }
 
+/// Options of `quell profile predict|tune`.
+struct VibrationArgs {
+  std::string kind;
+  double distance_m = 0.0;
+  double v_max = 0.0;
+  double a_max = 0.0;
+  std::optional<double> jerk;
+  double freq_hz = 0.0;
+  double zeta = 0.0;
+  bool json = false;
+  std::optional<std::string> svg;
+  double f_lo_ratio = 0.25;
+  double f_hi_ratio = 2.0;
+  std::size_t points = 801;
+
+  void add_to(CLI::App& cmd) {
+    cmd.add_option("kind", kind, "trapezoid(al), scurve or parabolic")->required();
+    cmd.add_option("--distance", distance_m, "move distance, m (> 0)")->required();
+    cmd.add_option("--vmax", v_max, "velocity limit, m/s (> 0)")->required();
+    cmd.add_option("--amax", a_max, "acceleration limit, m/s^2 (> 0)")->required();
+    cmd.add_option("--jerk", jerk, "jerk limit, m/s^3 (> 0; S-curve and parabolic)");
+    cmd.add_option("--freq", freq_hz, "undamped natural frequency of the mode, Hz (> 0)")
+        ->required();
+    cmd.add_option("--zeta", zeta, "damping ratio of the mode in [0, 1)")->capture_default_str();
+    cmd.add_flag("--json", json, "print one JSON document");
+    cmd.add_option("--svg", svg, "write the sensitivity curve (residual vs frequency) as SVG");
+    cmd.add_option("--svg-from", f_lo_ratio, "curve's lowest frequency / --freq (> 0)")
+        ->capture_default_str();
+    cmd.add_option("--svg-to", f_hi_ratio, "curve's highest frequency / --freq")
+        ->capture_default_str();
+    cmd.add_option("--svg-points", points, "points of the curve (>= 2)")->capture_default_str();
+  }
+  [[nodiscard]] profiles::Limits limits() const { return {v_max, a_max, jerk}; }
+};
+
+nlohmann::ordered_json steps_json(const std::vector<shaping::Impulse>& steps) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::array();
+  for (const auto& s : steps) j.push_back({{"time_s", s.time_s}, {"amplitude", s.amplitude}});
+  return j;
+}
+
+/// A move, its metrics and its residual vibration at the mode.
+nlohmann::ordered_json move_json(const profiles::MoveProfile& p, const profiles::Limits& limits,
+                                 const VibrationArgs& a) {
+  nlohmann::ordered_json j{{"vmax_m_s", limits.v_max_m_s}, {"amax_m_s2", limits.a_max_m_s2}};
+  if (p.jerk_m_s3()) j["jerk_m_s3"] = *p.jerk_m_s3();
+  j["move_time_s"] = p.duration_s();
+  j["move_case"] = std::string(profiles::to_string(p.move_case()));
+  j["peak_velocity_m_s"] = p.peak_velocity_m_s();
+  j["peak_acceleration_m_s2"] = p.peak_acceleration_m_s2();
+  j["metrics"] = metrics_json(p.metrics(a.freq_hz));
+  j["residual"] = profiles::residual_vibration(p, a.freq_hz, a.zeta);
+  return j;
+}
+
+void write_sensitivity_svg(
+    const VibrationArgs& a,
+    const std::vector<std::pair<std::string, profiles::MoveProfile>>& moves) {
+  require_positive("quell profile", "--svg-from", a.f_lo_ratio);
+  std::vector<io::Series> series;
+  for (const auto& [label, p] : moves) {
+    io::Series s;
+    s.label = label;
+    for (const auto& pt : profiles::sensitivity_curve(p, a.zeta, a.f_lo_ratio * a.freq_hz,
+                                                      a.f_hi_ratio * a.freq_hz, a.points)) {
+      s.x.push_back(pt.frequency_hz);
+      s.y.push_back(pt.residual);
+    }
+    series.push_back(std::move(s));
+  }
+  io::PlotOptions o;
+  o.title = std::string(profiles::to_string(moves.front().second.kind())) +
+            " profile: residual vibration (zeta " + format_number(a.zeta) + ")";
+  o.x_label = "frequency, Hz";
+  o.y_label = "residual, fraction of one peak-acceleration step";
+  o.y_reference_lines = {0.05};
+  io::write_svg_plot(*a.svg, series, o);
+}
+
+void run_predict(const VibrationArgs& a) {
+  const profiles::ProfileKind kind = parse_kind(a.kind);
+  const profiles::MoveProfile p = profiles::MoveProfile::make(kind, a.distance_m, a.limits());
+  nlohmann::ordered_json doc{{"schema", "quell.profile-prediction/1"},
+                             {"kind", std::string(profiles::to_string(kind))},
+                             {"distance_m", a.distance_m},
+                             {"frequency_hz", a.freq_hz},
+                             {"zeta", a.zeta}};
+  doc.update(move_json(p, a.limits(), a));
+  const profiles::ImpulseDecomposition d = profiles::decompose(p);
+  doc["acceleration_steps_m_s2"] = steps_json(d.acceleration_steps);
+  doc["jerk_steps_m_s3"] = steps_json(d.jerk_steps);
+  doc["normalisation"] =
+      "residual = ringing at the end of the move / initial ringing of one step of the peak "
+      "acceleration";
+  if (a.svg) write_sensitivity_svg(a, {{"move", p}});
+  if (a.json) {
+    print_json(doc);
+    return;
+  }
+  std::cout << profiles::to_string(kind) << " move of " << format_number(a.distance_m) << " m, "
+            << format_number(p.duration_s()) << " s: residual vibration "
+            << format_number(doc["residual"].get<double>()) << " at " << format_number(a.freq_hz)
+            << " Hz (zeta " << format_number(a.zeta) << ")\n"
+            << "metrics " << doc["metrics"].dump() << '\n';
+}
+
+void run_tune(const VibrationArgs& a) {
+  const profiles::ProfileKind kind = parse_kind(a.kind);
+  const profiles::TunedMove t =
+      value_or_fail(profiles::tune(kind, a.distance_m, a.limits(), a.freq_hz));
+  nlohmann::ordered_json doc{{"schema", "quell.profile-tuning/1"},
+                             {"kind", std::string(profiles::to_string(kind))},
+                             {"distance_m", a.distance_m},
+                             {"frequency_hz", a.freq_hz},
+                             {"zeta", a.zeta},
+                             {"untuned", move_json(t.untuned, a.limits(), a)},
+                             {"tuned", move_json(t.tuned, t.used, a)}};
+  doc["tuned_metric"] = std::string(profiles::to_string(t.metric));
+  doc["integer"] = t.integer;
+  if (t.half_period_count) doc["t5_half_periods"] = static_cast<double>(*t.half_period_count) + 0.5;
+  doc["procedure"] = std::string(t.procedure);
+  const double added = t.tuned.duration_s() - t.untuned.duration_s();
+  doc["added_time_s"] = added;
+  doc["added_periods"] = added * a.freq_hz;
+  if (a.svg) write_sensitivity_svg(a, {{"untuned", t.untuned}, {"tuned", t.tuned}});
+  if (a.json) {
+    print_json(doc);
+    return;
+  }
+  std::cout << profiles::to_string(kind) << " move of " << format_number(a.distance_m)
+            << " m tuned for " << format_number(a.freq_hz) << " Hz by "
+            << profiles::to_string(t.metric) << " = " << t.integer << " (" << t.procedure << ")\n"
+            << "  untuned " << format_number(t.untuned.duration_s()) << " s, residual "
+            << format_number(doc["untuned"]["residual"].get<double>()) << "\n"
+            << "  tuned   " << format_number(t.tuned.duration_s()) << " s, residual "
+            << format_number(doc["tuned"]["residual"].get<double>()) << ", vmax "
+            << format_number(t.used.v_max_m_s) << " m/s, amax " << format_number(t.used.a_max_m_s2)
+            << " m/s^2";
+  if (t.used.jerk_m_s3) std::cout << ", jerk " << format_number(*t.used.jerk_m_s3) << " m/s^3";
+  std::cout << '\n';
+}
+
+void add_predict_and_tune(CLI::App& profile) {
+  auto p = std::make_shared<VibrationArgs>();
+  auto* predict = profile.add_subcommand(
+      "predict", "residual vibration of a move at a mode, from its impulse decomposition");
+  p->add_to(*predict);
+  predict->callback([p] { run_predict(*p); });
+  auto t = std::make_shared<VibrationArgs>();
+  auto* tune = profile.add_subcommand(
+      "tune", "shortest move within the limits with zero residual vibration at --freq");
+  t->add_to(*tune);
+  tune->callback([t] { run_tune(*t); });
+}
+
 }  // namespace
 
 void add_profile_command(CLI::App& app) {
   auto a = std::make_shared<ProfileArgs>();
   auto* cmd = app.add_subcommand(
       "profile", "a trapezoidal, S-curve or parabolic rest-to-rest move and its metrics");
-  cmd->add_option("kind", a->kind, "trapezoidal, scurve or parabolic")->required();
-  cmd->add_option("--distance", a->distance_m, "move distance, m (> 0)")->required();
-  cmd->add_option("--vmax", a->v_max, "velocity limit, m/s (> 0)")->required();
-  cmd->add_option("--amax", a->a_max, "acceleration limit, m/s^2 (> 0)")->required();
+  cmd->add_option("kind", a->kind, "trapezoidal (or trapezoid), scurve or parabolic (required)");
+  cmd->add_option("--distance", a->distance_m, "move distance, m (> 0; required)");
+  cmd->add_option("--vmax", a->v_max, "velocity limit, m/s (> 0; required)");
+  cmd->add_option("--amax", a->a_max, "acceleration limit, m/s^2 (> 0; required)");
   cmd->add_option("--jerk", a->jerk, "jerk limit, m/s^3 (> 0; S-curve and parabolic)");
   cmd->add_option("--freq", a->freq_hz, "vibration frequency for the report's metrics, Hz");
   cmd->add_flag("--json", a->json, "print a quell.profile/1 JSON document");
   cmd->add_option("--csv", a->csv, "write t_s,x_m,v_m_s,a_m_s2,j_m_s3 samples to this file");
   cmd->add_option("--rate", a->rate_hz, "sample rate of the CSV, Hz")->capture_default_str();
-  cmd->callback([a] { run_profile(*a); });
+  cmd->callback([a, cmd] {
+    if (cmd->get_subcommands().empty()) run_profile(*a);
+  });
+  add_predict_and_tune(*cmd);
 }
 
 }  // namespace quell::cli

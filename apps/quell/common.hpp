@@ -48,6 +48,7 @@ struct ModeOptions {
 
 /// Registers each command's subcommands on `app`; each sets its own callback.
 void add_shaper_commands(CLI::App& app);
+void add_stream_command(CLI::App& app);
 void add_profile_command(CLI::App& app);
 void add_evaluate_command(CLI::App& app);
 void add_demo_command(CLI::App& app);

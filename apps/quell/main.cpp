@@ -66,6 +66,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "quell 0.1.0");
   add_shaper_commands(app);
+  add_stream_command(app);
   add_profile_command(app);
   add_evaluate_command(app);
   add_demo_command(app);

@@ -2,3 +2,7 @@
 quell_add_test(test_cli SOURCES test_cli.cpp LIBS nlohmann_json::nlohmann_json quell_test_support)
 target_compile_definitions(test_cli PRIVATE QUELL_BINARY="$<TARGET_FILE:quell>")
 add_dependencies(test_cli quell)
+quell_add_test(test_cli_profiles SOURCES test_cli_profiles.cpp
+  LIBS nlohmann_json::nlohmann_json quell_test_support)
+target_compile_definitions(test_cli_profiles PRIVATE QUELL_BINARY="$<TARGET_FILE:quell>")
+add_dependencies(test_cli_profiles quell)
