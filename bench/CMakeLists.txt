@@ -1,5 +1,6 @@
 # Benchmarks: each measured as a ratio against a baseline run in the same process.
-add_executable(quell_bench bench_main.cpp bench_shaping.cpp bench_design.cpp bench_dynamics.cpp bench_evaluation.cpp)
-target_link_libraries(quell_bench PRIVATE quell::shaping quell::dynamics quell::evaluation quell::geometry
+add_executable(quell_bench bench_main.cpp bench_shaping.cpp bench_design.cpp bench_dynamics.cpp bench_evaluation.cpp
+  bench_streaming.cpp)
+target_link_libraries(quell_bench PRIVATE quell::shaping quell::profiles quell::dynamics quell::evaluation quell::geometry
                                           benchmark::benchmark Eigen3::Eigen)
 target_compile_options(quell_bench PRIVATE -Wall -Wextra)
