@@ -19,22 +19,38 @@ std::int64_t ceil_int(double x) {
   return static_cast<std::int64_t>(std::ceil(x - kRel * std::max(1.0, std::abs(x))));
 }
 
-void validate(std::string_view where, double distance_m, double v_max_m_s, double a_max_m_s2,
-              std::optional<double> jerk_m_s3, double frequency_hz) {
+/// A validated tuning problem: the limits, the untuned move and the period.
+struct Problem {
+  MoveProfile untuned;
+  double x = 0.0;       // distance, m
+  double big_v = 0.0;   // v_max, m/s
+  double big_a = 0.0;   // a_max, m/s^2
+  double big_j = 0.0;   // jerk, m/s^3 (0 for a trapezoid)
+  double period = 0.0;  // P = 1 / f, s
+  double gamma = 0.0;   // D / v_max, the shortest t2 (s)
+};
+
+Expected<Problem> set_up(std::string_view where, ProfileKind kind, double distance_m,
+                         double v_max_m_s, double a_max_m_s2, std::optional<double> jerk_m_s3,
+                         double frequency_hz) {
   require_positive(where, "distance_m", distance_m, "m");
   require_positive(where, "v_max_m_s", v_max_m_s, "m/s");
   require_positive(where, "a_max_m_s2", a_max_m_s2, "m/s^2");
   if (jerk_m_s3) require_positive(where, "jerk_m_s3", *jerk_m_s3, "m/s^3");
   require_positive(where, "frequency_hz", frequency_hz, "Hz");
-}
-
-Expected<bool> check_length(const MoveProfile& untuned, double frequency_hz) {
-  const double periods = untuned.duration_s() * frequency_hz;
+  Problem pr{MoveProfile::make(kind, distance_m, {v_max_m_s, a_max_m_s2, jerk_m_s3}),
+             distance_m,
+             v_max_m_s,
+             a_max_m_s2,
+             jerk_m_s3.value_or(0.0),
+             1.0 / frequency_hz,
+             distance_m / v_max_m_s};
+  const double periods = pr.untuned.duration_s() * frequency_hz;
   if (periods > kMaxPeriods)
     return no_solution("the untuned move lasts " + format_number(periods) +
                        " vibration periods, more than the " + format_number(kMaxPeriods) +
                        " the tuning searches");
-  return true;
+  return pr;
 }
 
 /// The best choice so far in metric times (s).
@@ -78,15 +94,13 @@ std::string_view to_string(TunedMetric metric) {
 Expected<TunedMove> tune_trapezoidal(double distance_m, double v_max_m_s, double a_max_m_s2,
                                      double frequency_hz) {
   constexpr std::string_view kWhere = "profiles::tune_trapezoidal";
-  validate(kWhere, distance_m, v_max_m_s, a_max_m_s2, std::nullopt, frequency_hz);
-  const MoveProfile untuned = MoveProfile::trapezoidal(distance_m, v_max_m_s, a_max_m_s2);
-  if (auto ok = check_length(untuned, frequency_hz); !ok) return tl::unexpected(ok.error());
-  const double x = distance_m, big_v = v_max_m_s, big_a = a_max_m_s2;
-  const double period = 1.0 / frequency_hz;
-  const double gamma = x / big_v;  // t2 >= gamma, s
+  const auto pr = set_up(kWhere, ProfileKind::kTrapezoidal, distance_m, v_max_m_s, a_max_m_s2,
+                         std::nullopt, frequency_hz);
+  if (!pr) return tl::unexpected(pr.error());
+  const auto& [untuned, x, big_v, big_a, big_j, period, gamma] = *pr;
   Choice best;
-  const std::int64_t k = std::max<std::int64_t>(
-      1, ceil_int(std::max(gamma, std::sqrt(x / big_a)) * frequency_hz));
+  const std::int64_t k =
+      std::max<std::int64_t>(1, ceil_int(std::max(gamma, std::sqrt(x / big_a)) * frequency_hz));
   const double t2k = static_cast<double>(k) * period;
   best.offer(0.0, x / (big_a * t2k), t2k, TunedMetric::kM2, k);
   for (std::int64_t n = 1; 2.0 * static_cast<double>(n) * period < best.duration_s; ++n) {
@@ -101,13 +115,19 @@ Expected<TunedMove> tune_trapezoidal(double distance_m, double v_max_m_s, double
     procedure = short_move ? "trapezoid 8d-f (n_x rounded up): v_max = x_f f / n_x"
                            : "trapezoid 5-6: v_max = x_f f / k";
   } else if (a == big_a) {
-    procedure = short_move ? "trapezoid 8a-c: v_max = a_max n_v / f"
-                           : "trapezoid 3-4: v_max = n a_max / f";
+    procedure =
+        short_move ? "trapezoid 8a-c: v_max = a_max n_v / f" : "trapezoid 3-4: v_max = n a_max / f";
   } else {
     procedure = "trapezoid 1-2: a_max = v_max f / n";
   }
-  return TunedMove{untuned,     MoveProfile::trapezoidal(x, v, a), Limits{v, a, std::nullopt},
-                   frequency_hz, best.metric, best.integer, std::nullopt, procedure};
+  return TunedMove{untuned,
+                   MoveProfile::trapezoidal(x, v, a),
+                   Limits{v, a, std::nullopt},
+                   frequency_hz,
+                   best.metric,
+                   best.integer,
+                   std::nullopt,
+                   procedure};
 }
 
 // S-curve: t0 = a/j, t1 = v/a, t2 = D/v; limits t2 >= D/V, t1 t2 >= D/A, t0 t1 t2 >= D/J; shape
@@ -125,12 +145,10 @@ Expected<TunedMove> tune_trapezoidal(double distance_m, double v_max_m_s, double
 Expected<TunedMove> tune_s_curve(double distance_m, double v_max_m_s, double a_max_m_s2,
                                  double jerk_m_s3, double frequency_hz) {
   constexpr std::string_view kWhere = "profiles::tune_s_curve";
-  validate(kWhere, distance_m, v_max_m_s, a_max_m_s2, jerk_m_s3, frequency_hz);
-  const MoveProfile untuned = MoveProfile::s_curve(distance_m, v_max_m_s, a_max_m_s2, jerk_m_s3);
-  if (auto ok = check_length(untuned, frequency_hz); !ok) return tl::unexpected(ok.error());
-  const double x = distance_m, big_v = v_max_m_s, big_a = a_max_m_s2, big_j = jerk_m_s3;
-  const double period = 1.0 / frequency_hz;
-  const double gamma = x / big_v;
+  const auto pr = set_up(kWhere, ProfileKind::kSCurve, distance_m, v_max_m_s, a_max_m_s2, jerk_m_s3,
+                         frequency_hz);
+  if (!pr) return tl::unexpected(pr.error());
+  const auto& [untuned, x, big_v, big_a, big_j, period, gamma] = *pr;
   Choice best;
 
   // m2 = k.
@@ -160,8 +178,8 @@ Expected<TunedMove> tune_s_curve(double distance_m, double v_max_m_s, double a_m
   for (std::int64_t n = 1; 2.0 * static_cast<double>(n) * period < best.duration_s; ++n) {
     const double t1n = static_cast<double>(n) * period;
     const double b = x / (big_j * t1n);
-    const double t2 = std::max(
-        {gamma, x / (big_a * t1n), b / t1n, 0.5 * (t1n + std::sqrt(t1n * t1n + 4.0 * b))});
+    const double t2 =
+        std::max({gamma, x / (big_a * t1n), b / t1n, 0.5 * (t1n + std::sqrt(t1n * t1n + 4.0 * b))});
     best.offer(b / t2, t1n, t2, TunedMetric::kM1, n);
   }
 
@@ -191,9 +209,10 @@ Expected<TunedMove> tune_s_curve(double distance_m, double v_max_m_s, double a_m
       procedure = "s-curve 7-8: v_max = x_f f / k";
       break;
   }
-  return TunedMove{untuned,      MoveProfile::s_curve(x, v, a, j), Limits{v, a, j},
-                   frequency_hz, best.metric,  best.integer,       std::nullopt,
-                   procedure};
+  return TunedMove{untuned,         MoveProfile::s_curve(x, v, a, j),
+                   Limits{v, a, j}, frequency_hz,
+                   best.metric,     best.integer,
+                   std::nullopt,    procedure};
 }
 
 // Parabolic: with P = 1/f the duration is t5 = (h + 1/2) P, so the h are tried in increasing
@@ -209,18 +228,15 @@ Expected<TunedMove> tune_s_curve(double distance_m, double v_max_m_s, double a_m
 Expected<TunedMove> tune_parabolic(double distance_m, double v_max_m_s, double a_max_m_s2,
                                    double jerk_m_s3, double frequency_hz) {
   constexpr std::string_view kWhere = "profiles::tune_parabolic";
-  validate(kWhere, distance_m, v_max_m_s, a_max_m_s2, jerk_m_s3, frequency_hz);
-  const MoveProfile untuned =
-      MoveProfile::parabolic(distance_m, v_max_m_s, a_max_m_s2, jerk_m_s3);
-  if (auto ok = check_length(untuned, frequency_hz); !ok) return tl::unexpected(ok.error());
-  const double x = distance_m, big_v = v_max_m_s, big_a = a_max_m_s2, big_j = jerk_m_s3;
-  const double period = 1.0 / frequency_hz;
-  const double gamma = x / big_v;
+  const auto pr = set_up(kWhere, ProfileKind::kParabolic, distance_m, v_max_m_s, a_max_m_s2,
+                         jerk_m_s3, frequency_hz);
+  if (!pr) return tl::unexpected(pr.error());
+  const auto& [untuned, x, big_v, big_a, big_j, period, gamma] = *pr;
   // Any move within v_max and a_max takes at least this long (the parabolic profile's
   // acceleration jumps, so the jerk limit gives no bound).
   const double t_lower = std::max(gamma, 2.0 * std::sqrt(x / big_a));
-  const auto h_lo =
-      std::max<std::int64_t>(0, static_cast<std::int64_t>(std::floor(t_lower * frequency_hz - 0.5)));
+  const auto h_lo = std::max<std::int64_t>(
+      0, static_cast<std::int64_t>(std::floor(t_lower * frequency_hz - 0.5)));
   const std::int64_t h_hi = ceil_int((untuned.duration_s() + 2.0 * period) * frequency_hz) + 1;
   for (std::int64_t h = h_lo; h <= h_hi; ++h) {
     const double t5 = (static_cast<double>(h) + 0.5) * period;
@@ -249,10 +265,10 @@ Expected<TunedMove> tune_parabolic(double distance_m, double v_max_m_s, double a
       const double q = t5 - p1;
       const double need = std::max(gamma, x / (big_a * p1));  // q - p2^2/(12 p1) >= need
       if (q <= need) continue;
-      const double p2_max = std::min({2.0 * p1, (static_cast<double>(n1) + 0.5) * period,
-                                      std::sqrt(12.0 * p1 * (q - need))});
+      const double p2_max = std::min(
+          {2.0 * p1, (static_cast<double>(n1) + 0.5) * period, std::sqrt(12.0 * p1 * (q - need))});
       const auto g = [&](double s) { return s * (q - s * s / (12.0 * p1)); };  // increasing
-      const double target = x / (big_j * p1);                                 // j <= J
+      const double target = x / (big_j * p1);                                  // j <= J
       if (g(p2_max) < target) continue;
       double s_lo = 0.0, s_hi = p2_max;
       for (int it = 0; it < 200 && s_hi - s_lo > kRel * p2_max; ++it) {
@@ -280,9 +296,9 @@ Expected<TunedMove> tune_parabolic(double distance_m, double v_max_m_s, double a
                          ? "parabolic 2/4 corrected: n2 = p2 f integer, t5 f = h + 1/2"
                          : "parabolic 1/3 corrected: n1 integer, t5 f = h + 1/2"};
   }
-  return no_solution("no parabolic move within the limits has t5 f = h + 1/2 for h <= " +
-                     std::to_string(h_hi) + " (the untuned move lasts " +
-                     format_number(untuned.duration_s()) + " s)");
+  return no_solution(
+      "no parabolic move within the limits has t5 f = h + 1/2 for h <= " + std::to_string(h_hi) +
+      " (the untuned move lasts " + format_number(untuned.duration_s()) + " s)");
 }
 
 Expected<TunedMove> tune(ProfileKind kind, double distance_m, const Limits& limits,

@@ -34,8 +34,10 @@ ImpulseDecomposition decompose(const MoveProfile& move) {
   double a_before = 0.0;  // acceleration just before the boundary, m/s^2
   double j_before = 0.0;  // jerk just before the boundary, m/s^3
   for (const Segment& s : move.segments()) {
-    if (is_step(s.a0_m_s2 - a_before, a_tol)) d.acceleration_steps.push_back({s.t_start_s, s.a0_m_s2 - a_before});
-    if (is_step(s.jerk_m_s3 - j_before, j_tol)) d.jerk_steps.push_back({s.t_start_s, s.jerk_m_s3 - j_before});
+    if (is_step(s.a0_m_s2 - a_before, a_tol))
+      d.acceleration_steps.push_back({s.t_start_s, s.a0_m_s2 - a_before});
+    if (is_step(s.jerk_m_s3 - j_before, j_tol))
+      d.jerk_steps.push_back({s.t_start_s, s.jerk_m_s3 - j_before});
     a_before = s.a0_m_s2 + s.jerk_m_s3 * s.duration_s;
     j_before = s.jerk_m_s3;
   }
@@ -58,19 +60,13 @@ std::vector<shaping::SensitivityPoint> sensitivity_curve(const MoveProfile& move
                                                          double f_lo_hz, double f_hi_hz,
                                                          std::size_t count) {
   constexpr const char* kWhere = "profiles::sensitivity_curve";
-  require_positive(kWhere, "f_lo_hz", f_lo_hz, "Hz");
-  require_positive(kWhere, "f_hi_hz", f_hi_hz, "Hz");
-  if (!(f_hi_hz > f_lo_hz))
-    fail_input(kWhere, "f_hi_hz = " + format_number(f_hi_hz) +
-                           " Hz must be > f_lo_hz = " + format_number(f_lo_hz) + " Hz");
-  require_count_at_least(kWhere, "count", count, 2);
+  const std::vector<double> freqs = shaping::curve_frequencies(kWhere, f_lo_hz, f_hi_hz, count);
   require_damping(kWhere, "zeta", zeta);
   const ImpulseDecomposition d = decompose(move);
   std::vector<shaping::SensitivityPoint> out(count);
   for (std::size_t k = 0; k < count; ++k) {
-    const double f =
-        f_lo_hz + (f_hi_hz - f_lo_hz) * static_cast<double>(k) / static_cast<double>(count - 1);
-    out[k] = {f, residual_unchecked(d, move.duration_s(), move.peak_acceleration_m_s2(), f, zeta)};
+    out[k] = {freqs[k], residual_unchecked(d, move.duration_s(), move.peak_acceleration_m_s2(),
+                                           freqs[k], zeta)};
   }
   return out;
 }

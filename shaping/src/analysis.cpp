@@ -92,23 +92,29 @@ void residual_vibration(const ImpulseSequence& seq, const double* frequency_hz, 
   }
 }
 
+std::vector<double> curve_frequencies(const char* where, double f_lo_hz, double f_hi_hz,
+                                      std::size_t count) {
+  require_positive(where, "f_lo_hz", f_lo_hz, "Hz");
+  require_positive(where, "f_hi_hz", f_hi_hz, "Hz");
+  if (!(f_hi_hz > f_lo_hz))
+    fail_input(where, "f_hi_hz = " + format_number(f_hi_hz) +
+                          " Hz must be > f_lo_hz = " + format_number(f_lo_hz) + " Hz");
+  require_count_at_least(where, "count", count, 2);
+  std::vector<double> f(count);
+  for (std::size_t k = 0; k < count; ++k)
+    f[k] = f_lo_hz + (f_hi_hz - f_lo_hz) * static_cast<double>(k) / static_cast<double>(count - 1);
+  return f;
+}
+
 std::vector<SensitivityPoint> sensitivity_curve(const ImpulseSequence& seq, double zeta,
                                                 double f_lo_hz, double f_hi_hz, std::size_t count) {
   constexpr const char* kWhere = "shaping::sensitivity_curve";
-  require_positive(kWhere, "f_lo_hz", f_lo_hz, "Hz");
-  require_positive(kWhere, "f_hi_hz", f_hi_hz, "Hz");
-  if (!(f_hi_hz > f_lo_hz))
-    fail_input(kWhere, "f_hi_hz = " + format_number(f_hi_hz) +
-                           " Hz must be > f_lo_hz = " + format_number(f_lo_hz) + " Hz");
-  require_count_at_least(kWhere, "count", count, 2);
+  const std::vector<double> freqs = curve_frequencies(kWhere, f_lo_hz, f_hi_hz, count);
   require_damping(kWhere, "zeta", zeta);
   std::vector<SensitivityPoint> out(count);
   const double g = std::abs(seq.gain());
-  for (std::size_t k = 0; k < count; ++k) {
-    const double f =
-        f_lo_hz + (f_hi_hz - f_lo_hz) * static_cast<double>(k) / static_cast<double>(count - 1);
-    out[k] = {f, unnormalised_residual(seq, rad_per_s(f), zeta) / g};
-  }
+  for (std::size_t k = 0; k < count; ++k)
+    out[k] = {freqs[k], unnormalised_residual(seq, rad_per_s(freqs[k]), zeta) / g};
   return out;
 }
 

@@ -57,6 +57,12 @@ struct SensitivityPoint {
 std::vector<SensitivityPoint> sensitivity_curve(const ImpulseSequence& seq, double zeta,
                                                 double f_lo_hz, double f_hi_hz, std::size_t count);
 
+/// The frequencies of a sensitivity curve: `count` (>= 2) evenly spaced from f_lo_hz to f_hi_hz
+/// inclusive. Throws std::invalid_argument naming `where` unless 0 < f_lo_hz < f_hi_hz (finite)
+/// and count >= 2.
+std::vector<double> curve_frequencies(const char* where, double f_lo_hz, double f_hi_hz,
+                                      std::size_t count);
+
 /// Band of frequencies with residual <= level around the modelling frequency.
 struct InsensitivityBand {
   double level = 0.05;  ///< vibration level, fraction
