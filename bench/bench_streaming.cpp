@@ -21,7 +21,8 @@ constexpr double kDt = 1e-3;
 
 quell::Signal command() {
   quell::Signal s{0.0, kDt, std::vector<double>(kSamples)};
-  for (std::size_t k = 0; k < kSamples; ++k) s.values[k] = std::sin(1e-3 * static_cast<double>(k)) * 0.1;
+  for (std::size_t k = 0; k < kSamples; ++k)
+    s.values[k] = std::sin(1e-3 * static_cast<double>(k)) * 0.1;
   return s;
 }
 
@@ -80,10 +81,9 @@ BENCHMARK(BM_Baseline_SCurveProfile);
 
 const bool registered = [] {
   for (const char* n : {"2", "3", "5", "9", "25"}) {
-    quell::bench::register_ratio({std::string("BM_StreamingShaper/") + n,
-                                  std::string("BM_Baseline_OfflineApply/") + n,
-                                  std::string("streaming vs offline apply, ") + n +
-                                      " impulses (lower is better)"});
+    quell::bench::register_ratio(
+        {std::string("BM_StreamingShaper/") + n, std::string("BM_Baseline_OfflineApply/") + n,
+         std::string("streaming vs offline apply, ") + n + " impulses (lower is better)"});
   }
   for (const char* n : {"BM_TuneTrapezoid", "BM_TuneSCurve", "BM_TuneParabolic"})
     quell::bench::register_ratio(

@@ -31,8 +31,8 @@ std::vector<DigitalTap> taps_on_grid(const ImpulseSequence& shaper, double dt_s)
     }
     if (steps > static_cast<double>(StreamingShaper::kMaxDelaySamples)) {
       fail_input(kWhere, "impulse " + std::to_string(i) + " at time_s = " + format_number(t) +
-                             " s is " + format_number(steps) + " samples of dt_s = " +
-                             format_number(dt_s) + " s; at most " +
+                             " s is " + format_number(steps) +
+                             " samples of dt_s = " + format_number(dt_s) + " s; at most " +
                              std::to_string(StreamingShaper::kMaxDelaySamples) +
                              " samples are supported");
     }
@@ -60,8 +60,9 @@ void StreamingShaper::build(std::vector<DigitalTap> taps) {
                              "].delay_samples = " + std::to_string(taps[i].delay_samples) +
                              " must be <= " + std::to_string(kMaxDelaySamples));
   }
-  std::sort(taps.begin(), taps.end(),
-            [](const DigitalTap& a, const DigitalTap& b) { return a.delay_samples < b.delay_samples; });
+  std::sort(taps.begin(), taps.end(), [](const DigitalTap& a, const DigitalTap& b) {
+    return a.delay_samples < b.delay_samples;
+  });
   taps_.clear();
   for (const DigitalTap& t : taps) {
     if (!taps_.empty() && taps_.back().delay_samples == t.delay_samples) {

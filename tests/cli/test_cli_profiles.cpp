@@ -23,8 +23,10 @@ using ::testing::HasSubstr;
 // zero residual at f = 1; 1.25 Hz rings.
 TEST(CliProfiles, PredictTrapezoidJson) {
   const auto svg = temp_dir() / "sens.svg";
-  const CliRun r = quell("profile predict trapezoid --distance 6 --vmax 2 --amax 1 --freq 1 --json "
-                         "--svg '" + svg.string() + "'");
+  const CliRun r = quell(
+      "profile predict trapezoid --distance 6 --vmax 2 --amax 1 --freq 1 --json "
+      "--svg '" +
+      svg.string() + "'");
   ASSERT_EQ(r.code, 0) << r.err;
   const json d = json::parse(r.out);
   EXPECT_EQ(d["schema"], "quell.profile-prediction/1");
@@ -34,15 +36,17 @@ TEST(CliProfiles, PredictTrapezoidJson) {
   EXPECT_LT(d["residual"].get<double>(), 1e-12);
   EXPECT_EQ(d["acceleration_steps_m_s2"].size(), 4u);
   EXPECT_THAT(slurp(svg), HasSubstr("<svg"));
-  const CliRun off = quell("profile predict trapezoidal --distance 6 --vmax 2 --amax 1 --freq 1.25 "
-                           "--zeta 0.05 --json");
+  const CliRun off = quell(
+      "profile predict trapezoidal --distance 6 --vmax 2 --amax 1 --freq 1.25 "
+      "--zeta 0.05 --json");
   ASSERT_EQ(off.code, 0) << off.err;
   EXPECT_GT(json::parse(off.out)["residual"].get<double>(), 0.1);
 }
 
 TEST(CliProfiles, TuneSCurveJson) {
-  const CliRun r = quell("profile tune scurve --distance 7 --vmax 2.6 --amax 2 --jerk 5 --freq 1 "
-                         "--json");
+  const CliRun r = quell(
+      "profile tune scurve --distance 7 --vmax 2.6 --amax 2 --jerk 5 --freq 1 "
+      "--json");
   ASSERT_EQ(r.code, 0) << r.err;
   const json d = json::parse(r.out);
   EXPECT_EQ(d["schema"], "quell.profile-tuning/1");
@@ -57,14 +61,16 @@ TEST(CliProfiles, TuneSCurveJson) {
 }
 
 TEST(CliProfiles, TuneParabolicAndTrapezoidShortMove) {
-  const CliRun p = quell("profile tune parabolic --distance 5 --vmax 2.6 --amax 2 --jerk 3 "
-                         "--freq 1 --json");
+  const CliRun p = quell(
+      "profile tune parabolic --distance 5 --vmax 2.6 --amax 2 --jerk 3 "
+      "--freq 1 --json");
   ASSERT_EQ(p.code, 0) << p.err;
   const json dp = json::parse(p.out);
   EXPECT_LT(dp["tuned"]["residual"].get<double>(), 1e-9);
   EXPECT_TRUE(dp.contains("t5_half_periods"));
   // Report procedure 8: 2.5 s with v_max = 1 (see tests/profiles/test_tuning.cpp).
-  const CliRun t = quell("profile tune trapezoid --distance 1.5 --vmax 10 --amax 1 --freq 2 --json");
+  const CliRun t =
+      quell("profile tune trapezoid --distance 1.5 --vmax 10 --amax 1 --freq 2 --json");
   ASSERT_EQ(t.code, 0) << t.err;
   const json dt = json::parse(t.out);
   EXPECT_DOUBLE_EQ(dt["tuned"]["move_time_s"].get<double>(), 2.5);
@@ -75,13 +81,15 @@ TEST(CliProfiles, TuneParabolicAndTrapezoidShortMove) {
 }
 
 TEST(CliProfiles, BadInputAndNoSolution) {
-  const CliRun neg = quell("profile predict scurve --distance -1 --vmax 1 --amax 1 --jerk 1 "
-                           "--freq 1");
+  const CliRun neg = quell(
+      "profile predict scurve --distance -1 --vmax 1 --amax 1 --jerk 1 "
+      "--freq 1");
   EXPECT_EQ(neg.code, 2);
   EXPECT_THAT(neg.err, HasSubstr("distance_m = -1"));
   EXPECT_EQ(quell("profile predict scurve --distance 1 --vmax 1 --amax 1 --freq 1").code, 2);
-  const CliRun z = quell("profile predict trapezoid --distance 1 --vmax 1 --amax 1 --freq 1 "
-                         "--zeta 1");
+  const CliRun z = quell(
+      "profile predict trapezoid --distance 1 --vmax 1 --amax 1 --freq 1 "
+      "--zeta 1");
   EXPECT_EQ(z.code, 2);
   EXPECT_THAT(z.err, HasSubstr("zeta"));
   EXPECT_EQ(quell("profile tune trapezoid --distance 1 --vmax 1 --amax 1").code, 2);  // no --freq

@@ -30,8 +30,8 @@ inline double simulated_residual(const quell::profiles::MoveProfile& move, doubl
   const double wd = w * std::sqrt(1.0 - zeta * zeta);
   const double t_k = static_cast<double>(n) * dt_s;
   // Refer the free ringing back from the sample time t_k to the end of the move.
-  const double ringing = sim.modal_amplitudes_m(move.distance_m())[0] *
-                         std::exp(zeta * w * (t_k - move.duration_s()));
+  const double ringing =
+      sim.modal_amplitudes_m(move.distance_m())[0] * std::exp(zeta * w * (t_k - move.duration_s()));
   const double a = move.peak_acceleration_m_s2();
   const double e0 = -a * (4.0 * zeta * zeta - 1.0) / (w * w);
   const double de0 = 2.0 * zeta * a / w;

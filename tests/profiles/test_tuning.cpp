@@ -148,8 +148,8 @@ TEST(TuneProperties, RandomMovesMeetLimitsZeroVibrationAndTimeBound) {
     const RandomCase c = random_case(rng);
     for (auto kind : {ProfileKind::kTrapezoidal, ProfileKind::kSCurve, ProfileKind::kParabolic}) {
       SCOPED_TRACE(describe(kSeed, i, kind, c));
-      const Limits given{c.v, c.a, kind == ProfileKind::kTrapezoidal ? std::nullopt
-                                                                    : std::optional<double>(c.j)};
+      const Limits given{
+          c.v, c.a, kind == ProfileKind::kTrapezoidal ? std::nullopt : std::optional<double>(c.j)};
       const auto r = quell::profiles::tune(kind, c.d, given, c.f);
       ASSERT_TRUE(r.has_value()) << r.error().reason;
       const MoveProfile& p = r->tuned;
@@ -225,7 +225,8 @@ TEST(TuneOptimality, NoIntegerMetricMoveWithinTheLimitsIsShorter) {
         const auto p = MoveProfile::make(kind, c.d, {v, a, j});
         if (quell::profiles::residual_vibration(p, c.f, 0.0) > 1e-9) return;
         ++checked;
-        EXPECT_GE(p.duration_s(), best * (1 - 1e-12)) << "v = " << v << " a = " << a << " j = " << j;
+        EXPECT_GE(p.duration_s(), best * (1 - 1e-12))
+            << "v = " << v << " a = " << a << " j = " << j;
       };
       const int n_max = static_cast<int>(std::ceil(best * c.f)) + 1;
       for (int n = 1; n <= n_max; ++n) {
@@ -234,12 +235,12 @@ TEST(TuneOptimality, NoIntegerMetricMoveWithinTheLimitsIsShorter) {
             const double a = c.a * g / kGrid, j = c.j * h / kGrid, v = c.v * h / kGrid;
             if (kind == ProfileKind::kTrapezoidal) {
               if (h > 1) continue;
-              check(n * a / c.f, a, c.j);   // m1 = n
+              check(n * a / c.f, a, c.j);    // m1 = n
               check(c.d * c.f / n, a, c.j);  // m2 = n
             } else if (kind == ProfileKind::kSCurve) {
-              check(v, a, a * c.f / n);      // m0 = n
-              check(n * a / c.f, a, j);      // m1 = n
-              check(c.d * c.f / n, a, j);    // m2 = n
+              check(v, a, a * c.f / n);    // m0 = n
+              check(n * a / c.f, a, j);    // m1 = n
+              check(c.d * c.f / n, a, j);  // m2 = n
             }
           }
         }
@@ -257,7 +258,8 @@ TEST(TuneOptimality, NoIntegerMetricMoveWithinTheLimitsIsShorter) {
             check(v, a, a / p2);
           };
           for (int n = 1; 2 * n * big_p <= t5; ++n)
-            for (int g = 0; g <= 4 * kGrid; ++g) build(n * big_p / 2 + g * (t5 / 2) / (4 * kGrid), n * big_p);
+            for (int g = 0; g <= 4 * kGrid; ++g)
+              build(n * big_p / 2 + g * (t5 / 2) / (4 * kGrid), n * big_p);
           for (int n1 = 0; n1 < h; ++n1)
             for (int g = 1; g <= 4 * kGrid; ++g) {
               const double p1 = (h - n1) * big_p / 2;

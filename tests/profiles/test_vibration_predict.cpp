@@ -111,8 +111,7 @@ TEST(Predict, MatchesUndampedClosedForms) {
     const double w = 2 * kPi * f;
     EXPECT_NEAR(quell::profiles::residual_vibration(s, f, 0.0),
                 4.0 / (w * 2.0) * 8 *
-                    std::abs(std::sin(kPi * f * 0.5) * std::sin(kPi * f) *
-                             std::sin(kPi * f * 3.5)),
+                    std::abs(std::sin(kPi * f * 0.5) * std::sin(kPi * f) * std::sin(kPi * f * 3.5)),
                 1e-12);
   }
 }

@@ -86,7 +86,7 @@ TEST(Streaming, TapsConstructorMergesAndSorts) {
   EXPECT_EQ(s.taps()[1].delay_samples, 3u);
   EXPECT_DOUBLE_EQ(s.taps()[1].amplitude, 0.5);
   s.reset(2.0);
-  EXPECT_DOUBLE_EQ(s.step(2.0), 2.0);  // at rest at 2: output gain * 2
+  EXPECT_DOUBLE_EQ(s.step(2.0), 2.0);                    // at rest at 2: output gain * 2
   EXPECT_DOUBLE_EQ(s.step(4.0), 0.5 * 4.0 + 0.5 * 2.0);  // sample 1
   std::vector<double> tail(5);
   s.flush(tail);  // samples 2..6, input held at 4

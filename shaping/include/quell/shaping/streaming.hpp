@@ -49,7 +49,8 @@ class StreamingShaper {
     const std::size_t head = head_;
     buffer_[head] = input;
     double out = 0.0;
-    for (const DigitalTap& tap : taps_) out += tap.amplitude * buffer_[(head - tap.delay_samples) & mask_];
+    for (const DigitalTap& tap : taps_)
+      out += tap.amplitude * buffer_[(head - tap.delay_samples) & mask_];
     head_ = (head + 1) & mask_;
     last_input_ = input;
     return out;
