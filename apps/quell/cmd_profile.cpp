@@ -13,6 +13,7 @@
 #include "quell/profiles/profile.hpp"
 #include "quell/profiles/tuning.hpp"
 #include "quell/profiles/vibration.hpp"
+#include "quell/shaping/design.hpp"
 
 namespace quell::cli {
 
@@ -122,6 +123,7 @@ struct VibrationArgs {
   double f_lo_ratio = 0.25;
   double f_hi_ratio = 2.0;
   std::size_t points = 801;
+  std::optional<std::string> shaper;
 
   void add_to(CLI::App& cmd) {
     cmd.add_option("kind", kind, "trapezoid(al), scurve or parabolic")->required();
@@ -139,6 +141,9 @@ struct VibrationArgs {
     cmd.add_option("--svg-to", f_hi_ratio, "curve's highest frequency / --freq")
         ->capture_default_str();
     cmd.add_option("--svg-points", points, "points of the curve (>= 2)")->capture_default_str();
+    cmd.add_option("--shaper", shaper,
+                   "also shape the move with this family designed for --freq/--zeta (report "
+                   "procedure 7), e.g. zv, zvd, ei");
   }
   [[nodiscard]] profiles::Limits limits() const { return {v_max, a_max, jerk}; }
 };
@@ -161,6 +166,20 @@ nlohmann::ordered_json move_json(const profiles::MoveProfile& p, const profiles:
   j["metrics"] = metrics_json(p.metrics(a.freq_hz));
   j["residual"] = profiles::residual_vibration(p, a.freq_hz, a.zeta);
   return j;
+}
+
+/// With --shaper: the move convolved with a shaper of that family for (--freq, --zeta).
+void add_shaped(nlohmann::ordered_json& doc, const profiles::MoveProfile& p,
+                const VibrationArgs& a) {
+  if (!a.shaper) return;
+  const shaping::Family family = shaping::parse_family(*a.shaper);
+  shaping::ShaperSpec spec;
+  spec.mode = {a.freq_hz, a.zeta};
+  const shaping::Shaper s = value_or_fail(shaping::design(family, spec));
+  doc["shaped"] = {{"family", std::string(shaping::to_string(family))},
+                   {"impulses", steps_json(s.sequence.impulses())},
+                   {"move_time_s", p.duration_s() + s.sequence.last_time_s()},
+                   {"residual", profiles::residual_vibration(p, s.sequence, a.freq_hz, a.zeta)}};
 }
 
 void write_sensitivity_svg(
@@ -199,6 +218,7 @@ void run_predict(const VibrationArgs& a) {
   const profiles::ImpulseDecomposition d = profiles::decompose(p);
   doc["acceleration_steps_m_s2"] = steps_json(d.acceleration_steps);
   doc["jerk_steps_m_s3"] = steps_json(d.jerk_steps);
+  add_shaped(doc, p, a);
   doc["normalisation"] =
       "residual = ringing at the end of the move / initial ringing of one step of the peak "
       "acceleration";
@@ -232,6 +252,7 @@ void run_tune(const VibrationArgs& a) {
   const double added = t.tuned.duration_s() - t.untuned.duration_s();
   doc["added_time_s"] = added;
   doc["added_periods"] = added * a.freq_hz;
+  add_shaped(doc, t.tuned, a);
   if (a.svg) write_sensitivity_svg(a, {{"untuned", t.untuned}, {"tuned", t.tuned}});
   if (a.json) {
     print_json(doc);

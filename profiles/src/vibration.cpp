@@ -48,6 +48,28 @@ ImpulseDecomposition decompose(const MoveProfile& move) {
   return d;
 }
 
+ImpulseDecomposition decompose(const MoveProfile& move, const shaping::ImpulseSequence& shaper) {
+  const ImpulseDecomposition d = decompose(move);
+  const auto spread = [&shaper](const std::vector<shaping::Impulse>& steps) {
+    std::vector<shaping::Impulse> out;
+    for (const shaping::Impulse& s : steps)
+      for (const shaping::Impulse& imp : shaper.impulses())
+        out.push_back({s.time_s + imp.time_s, s.amplitude * imp.amplitude});
+    return out;
+  };
+  return {spread(d.acceleration_steps), spread(d.jerk_steps)};
+}
+
+double residual_vibration(const MoveProfile& move, const shaping::ImpulseSequence& shaper,
+                          double frequency_hz, double zeta) {
+  constexpr const char* kWhere = "profiles::residual_vibration";
+  require_positive(kWhere, "frequency_hz", frequency_hz, "Hz");
+  require_damping(kWhere, "zeta", zeta);
+  return residual_unchecked(decompose(move, shaper), move.duration_s() + shaper.last_time_s(),
+                            move.peak_acceleration_m_s2() * std::abs(shaper.gain()), frequency_hz,
+                            zeta);
+}
+
 double residual_vibration(const MoveProfile& move, double frequency_hz, double zeta) {
   constexpr const char* kWhere = "profiles::residual_vibration";
   require_positive(kWhere, "frequency_hz", frequency_hz, "Hz");

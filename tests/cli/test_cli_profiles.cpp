@@ -60,6 +60,22 @@ TEST(CliProfiles, TuneSCurveJson) {
   EXPECT_TRUE(d["tuned"]["metrics"].contains("m0"));
 }
 
+// Report procedure 7: the tuned move convolved with a ZV for the damped mode leaves nothing.
+TEST(CliProfiles, TuneWithShaperForADampedMode) {
+  const CliRun r = quell(
+      "profile tune trapezoid --distance 5 --vmax 2 --amax 2 --freq 1 --zeta 0.1 --shaper zv "
+      "--json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json d = json::parse(r.out);
+  EXPECT_GT(d["tuned"]["residual"].get<double>(), 1e-3);
+  EXPECT_LT(d["shaped"]["residual"].get<double>(), 1e-9);
+  EXPECT_EQ(d["shaped"]["family"], "zv");
+  EXPECT_GT(d["shaped"]["move_time_s"].get<double>(), d["tuned"]["move_time_s"].get<double>());
+  EXPECT_EQ(
+      quell("profile predict trapezoid --distance 5 --vmax 2 --amax 2 --freq 1 --shaper xx").code,
+      2);
+}
+
 TEST(CliProfiles, TuneParabolicAndTrapezoidShortMove) {
   const CliRun p = quell(
       "profile tune parabolic --distance 5 --vmax 2.6 --amax 2 --jerk 3 "

@@ -14,7 +14,9 @@
 #include <stdexcept>
 #include <vector>
 
+#include "quell/core/signal.hpp"
 #include "quell/profiles/vibration.hpp"
+#include "quell/shaping/apply.hpp"
 #include "simulated_residual.hpp"
 
 namespace {
@@ -216,6 +218,40 @@ TEST(Predict, RejectsBadModes) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("frequency_hz"), std::string::npos) << e.what();
   }
+}
+
+}  // namespace
+
+namespace {
+
+// Report procedure 7: a profile combined with a shaper for the mode's frequency and damping. The
+// damped mode keeps a residual after a tuned trapezoid alone; a ZV for (f, zeta) removes it. The
+// prediction is checked against simulating the move shaped offline by shaping::apply.
+TEST(PredictShaped, ProcedureSevenCancelsADampedMode) {
+  const double f = 1.0, zeta = 0.1;
+  const auto p = MoveProfile::trapezoidal(6.0, 2.0, 2.0);  // m1 = 1, m2 = 3: tuned, undamped
+  const double alone = quell::profiles::residual_vibration(p, f, zeta);
+  EXPECT_GT(alone, 1e-3);  // |1 - e^{zeta w t}| > 0: the damped mode is not cancelled
+  const quell::shaping::ImpulseSequence identity;
+  EXPECT_NEAR(quell::profiles::residual_vibration(p, identity, f, zeta), alone, 1e-15);
+  // A ZV for (f, zeta): 1/(1+K) at 0 and K/(1+K) at T_d/2, K = exp(-zeta pi / sqrt(1 - zeta^2)).
+  const double k = std::exp(-zeta * kPi / std::sqrt(1 - zeta * zeta));
+  const double td = 1.0 / (f * std::sqrt(1 - zeta * zeta));
+  const quell::shaping::ImpulseSequence zv({{0.0, 1 / (1 + k)}, {td / 2, k / (1 + k)}});
+  EXPECT_LT(quell::profiles::residual_vibration(p, zv, f, zeta), 1e-12);
+  // Off the design frequency the shaped move's prediction equals the simulated shaped move.
+  const double f_off = 1.3, dt = 2e-5;
+  const auto n = static_cast<std::size_t>(std::ceil(p.duration_s() / dt)) + 1;
+  quell::Signal cmd{0.0, dt, std::vector<double>(n)};
+  for (std::size_t i = 0; i < n; ++i) cmd.values[i] = p.at(static_cast<double>(i) * dt).position_m;
+  const quell::Signal shaped = quell::shaping::apply(zv, cmd);
+  const double simulated =
+      quell_test::simulated_residual([&](std::size_t i) { return shaped.values[i]; },
+                                     shaped.size() - 1, p.duration_s() + zv.last_time_s(),
+                                     p.distance_m(), p.peak_acceleration_m_s2(), f_off, zeta, dt);
+  const double predicted = quell::profiles::residual_vibration(p, zv, f_off, zeta);
+  EXPECT_GT(predicted, 0.05);
+  EXPECT_NEAR(simulated, predicted, 1e-6 * predicted);
 }
 
 }  // namespace

@@ -46,6 +46,18 @@ ImpulseDecomposition decompose(const MoveProfile& move);
 /// std::invalid_argument for a bad frequency or damping.
 double residual_vibration(const MoveProfile& move, double frequency_hz, double zeta);
 
+/// The move convolved with a shaper (report procedure 7: a tuned profile combined with a shaper
+/// for the system's frequency and damping): every step of the move repeated at each impulse,
+/// scaled by its amplitude (step by step, impulse by impulse; equal times are not merged).
+ImpulseDecomposition decompose(const MoveProfile& move, const shaping::ImpulseSequence& shaper);
+
+/// Residual vibration of the shaped move (the move convolved with `shaper`) after it ends
+/// (duration + the shaper's last time), as a fraction of one step of the unshaped move's peak
+/// acceleration times |shaper gain|, so an identity shaper gives residual_vibration(move, ...).
+/// Same validation.
+double residual_vibration(const MoveProfile& move, const shaping::ImpulseSequence& shaper,
+                          double frequency_hz, double zeta);
+
 /// Residual vibration at `count` (>= 2) evenly spaced frequencies from f_lo_hz to f_hi_hz
 /// (0 < f_lo < f_hi, Hz), damping zeta held (FIGS. 70, 71, 74).
 std::vector<shaping::SensitivityPoint> sensitivity_curve(const MoveProfile& move, double zeta,
