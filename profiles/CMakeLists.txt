@@ -4,4 +4,5 @@ quell_add_module(profiles
   SOURCES src/profile.cpp
           src/vibration.cpp
           src/tuning.cpp
+          src/shaped_table.cpp
   DEPENDS quell::core quell::shaping)
