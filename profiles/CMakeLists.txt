@@ -5,4 +5,5 @@ quell_add_module(profiles
           src/vibration.cpp
           src/tuning.cpp
           src/shaped_table.cpp
+          src/pulse_move.cpp
   DEPENDS quell::core quell::shaping)

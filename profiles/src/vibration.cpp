@@ -78,6 +78,16 @@ double residual_vibration(const MoveProfile& move, double frequency_hz, double z
                             frequency_hz, zeta);
 }
 
+double residual_vibration(const ImpulseDecomposition& steps, double t_end_s, double a_ref_m_s2,
+                          double frequency_hz, double zeta) {
+  constexpr const char* kWhere = "profiles::residual_vibration";
+  require_positive(kWhere, "frequency_hz", frequency_hz, "Hz");
+  require_damping(kWhere, "zeta", zeta);
+  require_finite(kWhere, "t_end_s", t_end_s, "s");
+  require_positive(kWhere, "a_ref_m_s2", a_ref_m_s2, "m/s^2");
+  return residual_unchecked(steps, t_end_s, a_ref_m_s2, frequency_hz, zeta);
+}
+
 std::vector<shaping::SensitivityPoint> sensitivity_curve(const MoveProfile& move, double zeta,
                                                          double f_lo_hz, double f_hi_hz,
                                                          std::size_t count) {

@@ -3,4 +3,5 @@ quell_add_test(test_profiles
           test_vibration_predict.cpp
           test_tuning.cpp
           test_shaped_table.cpp
+          test_pulse_move.cpp
   LIBS quell::profiles quell::dynamics quell_test_support)

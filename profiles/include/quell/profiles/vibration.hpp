@@ -58,6 +58,12 @@ ImpulseDecomposition decompose(const MoveProfile& move, const shaping::ImpulseSe
 double residual_vibration(const MoveProfile& move, const shaping::ImpulseSequence& shaper,
                           double frequency_hz, double zeta);
 
+/// The general form behind the two above: the residual after steps that end at t_end_s (s, every
+/// step time <= t_end_s), relative to one acceleration step of a_ref_m_s2 (> 0). For moves that are
+/// not a MoveProfile (pulse_move.hpp). Same validation, plus a_ref_m_s2 finite and > 0.
+double residual_vibration(const ImpulseDecomposition& steps, double t_end_s, double a_ref_m_s2,
+                          double frequency_hz, double zeta);
+
 /// Residual vibration at `count` (>= 2) evenly spaced frequencies from f_lo_hz to f_hi_hz
 /// (0 < f_lo < f_hi, Hz), damping zeta held (FIGS. 70, 71, 74).
 std::vector<shaping::SensitivityPoint> sensitivity_curve(const MoveProfile& move, double zeta,
