@@ -6,4 +6,5 @@ quell_add_module(profiles
           src/tuning.cpp
           src/shaped_table.cpp
           src/pulse_move.cpp
+          src/torque_speed.cpp
   DEPENDS quell::core quell::shaping)

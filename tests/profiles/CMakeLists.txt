@@ -4,4 +4,5 @@ quell_add_test(test_profiles
           test_tuning.cpp
           test_shaped_table.cpp
           test_pulse_move.cpp
+          test_torque_speed.cpp
   LIBS quell::profiles quell::dynamics quell_test_support)
