@@ -38,8 +38,10 @@ SampledMove pulse_move(double distance_m, std::span<const double> pulse, PulseKi
     abs_sum += std::abs(pulse[k]);
   }
   if (kind == PulseKind::kJerk && !(std::abs(sum) <= 1e-12 * abs_sum))
-    fail_input(kWhere, "a jerk pulse must sum to 0 so that the acceleration returns to 0; it sums "
-                       "to " + format_number(sum));
+    fail_input(kWhere,
+               "a jerk pulse must sum to 0 so that the acceleration returns to 0; it sums "
+               "to " +
+                   format_number(sum));
   // Velocity gained by one pulse, m/s.
   double x = 0.0, v = 0.0, a = 0.0;
   for (double p : pulse) advance(kind, p, dt_s, x, v, a);
@@ -51,8 +53,8 @@ SampledMove pulse_move(double distance_m, std::span<const double> pulse, PulseKi
   m.dt_s = dt_s;
   m.kind = kind;
   const double ratio = distance_m / (dt_s * v);  // nd before rounding
-  m.delay_samples = static_cast<std::size_t>(
-      std::max(1.0, std::ceil(ratio - 1e-12 * std::max(1.0, ratio))));
+  m.delay_samples =
+      static_cast<std::size_t>(std::max(1.0, std::ceil(ratio - 1e-12 * std::max(1.0, ratio))));
   m.scale = distance_m / (static_cast<double>(m.delay_samples) * dt_s * v);
   const std::size_t n = pulse.size() + m.delay_samples;
   m.held.assign(n, 0.0);
