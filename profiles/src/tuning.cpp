@@ -216,7 +216,7 @@ Expected<TunedMove> tune_s_curve(double distance_m, double v_max_m_s, double a_m
 }
 
 // Parabolic: with P = 1/f the duration is t5 = (h + 1/2) P, so the h are tried in increasing
-// order from a lower bound of any move within the limits (max(D/V, 2 sqrt(D/A))).
+// order from the untuned duration (see below).
 // For each h:
 // - n2 = p2 f integer: p2 = n2 P, j <= J is a <= J p2; with t5 fixed, v <= V and a <= A are
 //   quadratic inequalities in p1 (p1 D(p1) and D(p1) = t5 - p1 - p2^2/(12 p1)), intersected with
@@ -232,11 +232,11 @@ Expected<TunedMove> tune_parabolic(double distance_m, double v_max_m_s, double a
                          jerk_m_s3, frequency_hz);
   if (!pr) return tl::unexpected(pr.error());
   const auto& [untuned, x, big_v, big_a, big_j, period, gamma] = *pr;
-  // Any move within v_max and a_max takes at least this long (the parabolic profile's
-  // acceleration jumps, so the jerk limit gives no bound).
-  const double t_lower = std::max(gamma, 2.0 * std::sqrt(x / big_a));
+  // Start at the untuned duration: no parabolic move within the limits is shorter (checked on
+  // 10^6 random limit choices below the given ones, tests/profiles brute force from h = 0; not
+  // proved), so at most about 3 values of h are tried.
   const auto h_lo = std::max<std::int64_t>(
-      0, static_cast<std::int64_t>(std::floor(t_lower * frequency_hz - 0.5)));
+      0, static_cast<std::int64_t>(std::floor(untuned.duration_s() * frequency_hz - 0.5)) - 1);
   const std::int64_t h_hi = ceil_int((untuned.duration_s() + 2.0 * period) * frequency_hz) + 1;
   for (std::int64_t h = h_lo; h <= h_hi; ++h) {
     const double t5 = (static_cast<double>(h) + 0.5) * period;
