@@ -44,6 +44,10 @@ ImpulseDecomposition decompose(const MoveProfile& move);
 /// independent of the mode's numerator (spring only or spring and damper). Undamped, this is the
 /// metrics' rule: zero when the report's metrics are integers (profile.hpp). Throws
 /// std::invalid_argument for a bad frequency or damping.
+///
+/// Accuracy: absolute rounding error about 8 eps (1 + j / (w a_peak)) (1 + w t_end), eps = 1.1e-16:
+/// the jerk steps of size j / w nearly cancel when the jerk phases are far shorter than a period,
+/// and phases w t lose digits over many periods (docs/profiles.md gives the measured floor).
 double residual_vibration(const MoveProfile& move, double frequency_hz, double zeta);
 
 /// The move convolved with a shaper (report procedure 7: a tuned profile combined with a shaper
