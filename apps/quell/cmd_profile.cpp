@@ -9,8 +9,10 @@
 #include "common.hpp"
 #include "quell/core/validate.hpp"
 #include "quell/io/csv.hpp"
+#include "quell/io/shaper_json.hpp"
 #include "quell/io/svg_plot.hpp"
 #include "quell/profiles/profile.hpp"
+#include "quell/profiles/shaped_table.hpp"
 #include "quell/profiles/tuning.hpp"
 #include "quell/profiles/vibration.hpp"
 #include "quell/shaping/design.hpp"
@@ -284,6 +286,71 @@ void add_predict_and_tune(CLI::App& profile) {
   tune->callback([t] { run_tune(*t); });
 }
 
+/// Options of `quell profile table`: the integer look-up table of a shaped trapezoid.
+struct TableArgs {
+  std::int64_t distance_counts = 0;
+  double v_max = 0.0;
+  double a_max = 0.0;
+  std::string impulses;
+  std::optional<int> stop_at;
+  std::optional<std::string> csv;
+  bool json = false;
+};
+
+void run_table(const TableArgs& a) {
+  if (a.stop_at && *a.stop_at < 0)
+    fail_input("quell profile table",
+               "--stop-at = " + std::to_string(*a.stop_at) + " must be >= 0");
+  profiles::ShapedTrapezoidTable t(0, a.distance_counts, a.v_max, a.a_max,
+                                   io::parse_impulse_list(a.impulses));
+  const int planned_a = t.acceleration_steps(), planned_b = t.deceleration_start();
+  std::vector<double> step, pos;
+  for (int k = 0; !t.done() || k == 0; ++k) {
+    if (a.stop_at && k == *a.stop_at) t.stop();
+    step.push_back(k);
+    pos.push_back(static_cast<double>(t.step()));
+  }
+  if (a.csv) io::write_csv(*a.csv, {"step", "position_counts"}, {step, pos});
+  nlohmann::ordered_json table = nlohmann::ordered_json::array();
+  for (std::size_t k = 0; k < t.table_times().size(); ++k)
+    table.push_back({{"time_steps", t.table_times()[k]}, {"jerk_q30", t.table_jerk_q30()[k]}});
+  const nlohmann::ordered_json doc{
+      {"schema", "quell.profile-table/1"},
+      {"distance_counts", a.distance_counts},
+      {"acceleration_steps", planned_a},
+      {"deceleration_start", planned_b},
+      {"short_move", planned_a == planned_b},
+      {"acceleration_counts_step2", t.acceleration()},
+      {"stopped_at", a.stop_at ? nlohmann::ordered_json(*a.stop_at) : nlohmann::ordered_json()},
+      {"total_steps", t.total_steps()},
+      {"end_counts", t.end_counts()},
+      {"table", table}};
+  if (a.json) {
+    print_json(doc);
+    return;
+  }
+  std::cout << "shaped trapezoid of " << a.distance_counts << " counts: A = " << planned_a
+            << ", B = " << planned_b << " steps, " << t.total_steps() << " steps in all, ends at "
+            << t.end_counts() << " counts\n";
+}
+
+void add_table(CLI::App& profile) {
+  auto a = std::make_shared<TableArgs>();
+  auto* cmd = profile.add_subcommand(
+      "table", "integer look-up table of a shaped trapezoid (LM628/629 method), step by step");
+  cmd->add_option("--distance-counts", a->distance_counts, "move, encoder counts (|D| <= 2^30)")
+      ->required();
+  cmd->add_option("--vmax", a->v_max, "velocity limit, counts/step (> 0)")->required();
+  cmd->add_option("--amax", a->a_max, "acceleration limit, counts/step^2 (> 0)")->required();
+  cmd->add_option("--impulses", a->impulses,
+                  "digital shaper \"t1:a1,t2:a2,...\" with times in whole steps, gain 1")
+      ->required();
+  cmd->add_option("--stop-at", a->stop_at, "emergency stop before this step");
+  cmd->add_option("--csv", a->csv, "write step,position_counts to this file");
+  cmd->add_flag("--json", a->json, "print a quell.profile-table/1 document");
+  cmd->callback([a] { run_table(*a); });
+}
+
 }  // namespace
 
 void add_profile_command(CLI::App& app) {
@@ -303,6 +370,7 @@ void add_profile_command(CLI::App& app) {
     if (cmd->get_subcommands().empty()) run_profile(*a);
   });
   add_predict_and_tune(*cmd);
+  add_table(*cmd);
 }
 
 }  // namespace quell::cli

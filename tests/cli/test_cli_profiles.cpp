@@ -119,6 +119,33 @@ TEST(CliProfiles, BadInputAndNoSolution) {
   EXPECT_THAT(missing.err, HasSubstr("--distance is required"));
 }
 
+// The integer table: a short move (triangle) ends exactly at D; an emergency stop ends short.
+TEST(CliProfiles, FixedPointTable) {
+  const auto csv = temp_dir() / "table.csv";
+  const CliRun r = quell(
+      "profile table --distance-counts 400 --vmax 100 --amax 4 --impulses '0:0.5,10:0.5' --json "
+      "--csv '" +
+      csv.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json d = json::parse(r.out);
+  EXPECT_EQ(d["schema"], "quell.profile-table/1");
+  EXPECT_TRUE(d["short_move"].get<bool>());
+  EXPECT_EQ(d["acceleration_steps"], 10);
+  EXPECT_EQ(d["end_counts"], 400);
+  const std::string text = slurp(csv);
+  EXPECT_EQ(text.substr(0, text.find('\n')), "step,position_counts");
+  EXPECT_THAT(text, HasSubstr("\n29,400\n"));
+  const CliRun s = quell(
+      "profile table --distance-counts 100000 --vmax 100 --amax 10 --impulses '0:0.5,8:0.5' "
+      "--stop-at 300 --json");
+  ASSERT_EQ(s.code, 0) << s.err;
+  EXPECT_LT(json::parse(s.out)["end_counts"].get<int>(), 100000);
+  EXPECT_EQ(
+      quell("profile table --distance-counts 100 --vmax 1 --amax 1 --impulses '0:0.5,2.5:0.5'")
+          .code,
+      2);  // off the step grid
+}
+
 // Stream a step through a ZVD on its own 1 ms grid: the file's last value settles at the step's
 // size, the taps are at 0, 250 and 500 samples, and an off-grid shaper is refused.
 TEST(CliProfiles, ShaperStreamCsv) {
