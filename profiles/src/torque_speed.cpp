@@ -18,8 +18,9 @@ double phi1(double y) {
   return std::abs(y) < 1e-5 ? 1.0 + y * (0.5 + y / 6.0) : std::expm1(y) / y;
 }
 double phi2(double y) {
-  return std::abs(y) < 1e-3 ? 0.5 + y * (1.0 / 6.0 + y * (1.0 / 24.0 + y * (1.0 / 120.0 + y / 720.0)))
-                            : (std::expm1(y) - y) / (y * y);
+  return std::abs(y) < 1e-3
+             ? 0.5 + y * (1.0 / 6.0 + y * (1.0 / 24.0 + y * (1.0 / 120.0 + y / 720.0)))
+             : (std::expm1(y) - y) / (y * y);
 }
 /// log1p(x) / x near x = 0.
 double log_ratio(double x) {
@@ -51,8 +52,8 @@ TorqueLimitedMove::TorqueLimitedMove(double distance_rad, const TorqueSpeedCurve
                              "] = " + format_number(w[i - 1]) + " rad/s");
     if (i > 0 && tq[i] > tq[i - 1])
       fail_input(kWhere, "torque_n_m[" + si + "] = " + format_number(tq[i]) +
-                             " N m rises above torque_n_m[" + std::to_string(i - 1) + "] = " +
-                             format_number(tq[i - 1]) +
+                             " N m rises above torque_n_m[" + std::to_string(i - 1) +
+                             "] = " + format_number(tq[i - 1]) +
                              " N m; a pull-out curve must not increase with speed");
   }
   if (w_max_rad_s > w.back())

@@ -27,7 +27,8 @@ double accel_limit(double w) {
   const auto& s = kCurve.speed_rad_s;
   const auto& q = kCurve.torque_n_m;
   for (std::size_t i = 1; i < s.size(); ++i)
-    if (w <= s[i]) return (q[i - 1] + (w - s[i - 1]) / (s[i] - s[i - 1]) * (q[i] - q[i - 1])) / kInertia;
+    if (w <= s[i])
+      return (q[i - 1] + (w - s[i - 1]) / (s[i] - s[i - 1]) * (q[i] - q[i - 1])) / kInertia;
   return q.back() / kInertia;
 }
 
@@ -104,8 +105,8 @@ TEST(TorqueSpeed, ShapedMoveLeavesNoVibration) {
   const quell::Signal raw = m.sample(dt);
   const quell::Signal shaped = quell::profiles::shaped_samples(m, zv, dt);
   const auto run = [&](const quell::Signal& s, double t_end) {
-    return quell_test::simulated_residual([&](std::size_t k) { return s.values[k]; },
-                                          s.size() - 1, t_end, 60.0, accel_limit(0), f, 0.0, dt);
+    return quell_test::simulated_residual([&](std::size_t k) { return s.values[k]; }, s.size() - 1,
+                                          t_end, 60.0, accel_limit(0), f, 0.0, dt);
   };
   const double before = run(raw, m.duration_s());
   const double after = run(shaped, m.duration_s() + 0.25);
