@@ -5,6 +5,7 @@
 #include <cmath>
 #include <iostream>
 #include <memory>
+#include <sstream>
 
 #include "common.hpp"
 #include "quell/core/validate.hpp"
@@ -13,6 +14,7 @@
 #include "quell/io/svg_plot.hpp"
 #include "quell/profiles/profile.hpp"
 #include "quell/profiles/shaped_table.hpp"
+#include "quell/profiles/torque_speed.hpp"
 #include "quell/profiles/tuning.hpp"
 #include "quell/profiles/vibration.hpp"
 #include "quell/shaping/design.hpp"
@@ -351,6 +353,81 @@ void add_table(CLI::App& profile) {
   cmd->callback([a] { run_table(*a); });
 }
 
+/// Options of `quell profile torque`: the time-optimal move along a torque-speed curve.
+struct TorqueArgs {
+  double distance_rad = 0.0;
+  std::string speeds;
+  std::string torques;
+  double inertia = 0.0;
+  double w_max = 0.0;
+  double dt_s = 1e-3;
+  std::optional<std::string> impulses;
+  std::optional<std::string> csv;
+  bool json = false;
+};
+
+/// "v1,v2,..." as numbers; each named `option[i]` in errors.
+std::vector<double> number_list(const std::string& text, const std::string& option) {
+  std::vector<double> out;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ',');)
+    out.push_back(parse_number("quell profile torque",
+                               option + "[" + std::to_string(out.size()) + "]", item));
+  return out;
+}
+
+void run_torque(const TorqueArgs& a) {
+  const profiles::TorqueLimitedMove m(
+      a.distance_rad, {number_list(a.speeds, "--speeds"), number_list(a.torques, "--torques")},
+      a.inertia, a.w_max);
+  nlohmann::ordered_json doc{{"schema", "quell.profile-torque/1"},
+                             {"distance_rad", a.distance_rad},
+                             {"move_time_s", m.duration_s()},
+                             {"peak_speed_rad_s", m.peak_speed_rad_s()}};
+  const Signal raw = m.sample(a.dt_s);
+  Signal out = raw;
+  if (a.impulses) {
+    const shaping::ImpulseSequence seq = io::parse_impulse_list(*a.impulses);
+    out = profiles::shaped_samples(m, seq, a.dt_s);
+    doc["shaped_move_time_s"] = m.duration_s() + seq.last_time_s();
+  }
+  if (a.csv) {
+    std::vector<double> t(out.size()), unshaped(out.size());
+    for (std::size_t k = 0; k < out.size(); ++k) {
+      t[k] = out.time_s(k);
+      unshaped[k] = raw.at(t[k]);
+    }
+    io::write_csv(*a.csv, {"t_s", "position_rad", "shaped_position_rad"},
+                  {t, unshaped, out.values});
+  }
+  if (a.json) {
+    print_json(doc);
+    return;
+  }
+  std::cout << "torque-limited move of " << format_number(a.distance_rad)
+            << " rad: " << format_number(m.duration_s()) << " s, peak speed "
+            << format_number(m.peak_speed_rad_s()) << " rad/s\n";
+}
+
+void add_torque(CLI::App& profile) {
+  auto a = std::make_shared<TorqueArgs>();
+  auto* cmd = profile.add_subcommand(
+      "torque", "time-optimal move along a torque-speed (pull-out) curve, optionally shaped");
+  cmd->add_option("--distance", a->distance_rad, "move, rad (> 0)")->required();
+  cmd->add_option("--speeds", a->speeds, "curve speeds \"0,w1,w2,...\", rad/s, increasing")
+      ->required();
+  cmd->add_option("--torques", a->torques, "largest torque at each speed, N m (> 0, falling)")
+      ->required();
+  cmd->add_option("--inertia", a->inertia, "inertia, kg m^2 (> 0)")->required();
+  cmd->add_option("--wmax", a->w_max, "speed limit, rad/s (<= the last speed)")->required();
+  cmd->add_option("--dt", a->dt_s, "sample period of the CSV and the shaping, s")
+      ->capture_default_str();
+  cmd->add_option("--impulses", a->impulses, "shape with \"t1:a1,...\" (s:amplitude)");
+  cmd->add_option("--csv", a->csv, "write t_s,position_rad,shaped_position_rad");
+  cmd->add_flag("--json", a->json, "print a quell.profile-torque/1 document");
+  cmd->callback([a] { run_torque(*a); });
+}
+
 }  // namespace
 
 void add_profile_command(CLI::App& app) {
@@ -371,6 +448,7 @@ void add_profile_command(CLI::App& app) {
   });
   add_predict_and_tune(*cmd);
   add_table(*cmd);
+  add_torque(*cmd);
 }
 
 }  // namespace quell::cli

@@ -146,6 +146,27 @@ TEST(CliProfiles, FixedPointTable) {
       2);  // off the step grid
 }
 
+TEST(CliProfiles, TorqueSpeedMove) {
+  const auto csv = temp_dir() / "torque.csv";
+  const CliRun r = quell(
+      "profile torque --distance 60 --speeds 0,20,50,100 --torques 0.5,0.5,0.25,0.1 --inertia "
+      "0.001 --wmax 90 --impulses '0:0.5,0.25:0.5' --json --csv '" +
+      csv.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json d = json::parse(r.out);
+  EXPECT_NEAR(d["move_time_s"].get<double>(), 0.922656, 1e-6);  // tests/profiles RK4 check
+  EXPECT_DOUBLE_EQ(d["peak_speed_rad_s"].get<double>(), 90.0);
+  const std::string text = slurp(csv);
+  EXPECT_EQ(text.substr(0, text.find('\n')), "t_s,position_rad,shaped_position_rad");
+  const CliRun bad = quell(
+      "profile torque --distance 1 --speeds 0,20,50 --torques 0.5,0.6,0.1 --inertia 0.001 "
+      "--wmax 40");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("torque_n_m[1] = 0.6"));
+  EXPECT_EQ(
+      quell("profile torque --distance 1 --speeds 0,x --torques 1,1 --inertia 1 --wmax 1").code, 2);
+}
+
 // Stream a step through a ZVD on its own 1 ms grid: the file's last value settles at the step's
 // size, the taps are at 0, 250 and 500 samples, and an off-grid shaper is refused.
 TEST(CliProfiles, ShaperStreamCsv) {
