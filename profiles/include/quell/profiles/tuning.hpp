@@ -34,8 +34,9 @@
 /// at most one period P longer than the untuned move, the parabolic at most 2 P longer.
 ///
 /// Damping: the procedures cancel an undamped mode exactly. With damping zeta > 0 no two-impulse
-/// difference cancels (|1 - exp(zeta w t)| > 0), so a damped mode keeps a small residual; report it
-/// with residual_vibration(tuned, f, zeta).
+/// difference cancels (|1 - exp(zeta w t)| > 0), so a damped mode keeps a residual; report it
+/// with residual_vibration(tuned, f, zeta), or combine the move with a shaper for (f, zeta)
+/// (procedure 7: residual_vibration(tuned, shaper, f, zeta) in vibration.hpp).
 
 #include <cstdint>
 #include <optional>
