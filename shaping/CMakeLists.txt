@@ -5,5 +5,6 @@ quell_add_module(shaping
           src/band.cpp
           src/cap.cpp
           src/digital.cpp
+          src/streaming.cpp
   DEPENDS quell::core
   PRIVATE_DEPENDS Eigen3::Eigen NLopt::nlopt)

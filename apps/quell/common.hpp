@@ -50,6 +50,7 @@ struct ModeOptions {
 void add_shaper_commands(CLI::App& app);
 void add_cap_command(CLI::App& app);
 void add_digital_command(CLI::App& app);  // after add_shaper_commands
+void add_stream_command(CLI::App& app);
 void add_profile_command(CLI::App& app);
 void add_evaluate_command(CLI::App& app);
 void add_demo_command(CLI::App& app);

@@ -68,6 +68,7 @@ int main(int argc, char** argv) {
   add_shaper_commands(app);
   add_cap_command(app);
   add_digital_command(app);
+  add_stream_command(app);
   add_profile_command(app);
   add_evaluate_command(app);
   add_demo_command(app);

@@ -17,22 +17,28 @@ void validate_mode(const char* where, double frequency_hz, double zeta) {
   require_damping(where, "zeta", zeta);
 }
 
-// exp(-zeta w t_n) |sum A_i exp(zeta w t_i) exp(i w_d t_i)|, written with the exponent
-// referred to t_n so that it never overflows for long sequences or high damping.
+// exp(-zeta w t_n) |sum A_i exp(zeta w t_i) exp(i w_d t_i)| for w in rad/s.
 double unnormalised_residual(const ImpulseSequence& seq, double w, double zeta) {
-  const double wd = w * std::sqrt(1.0 - zeta * zeta);
-  const double tn = seq.last_time_s();
-  double c = 0.0;
-  double s = 0.0;
-  for (const Impulse& imp : seq.impulses()) {
-    const double decay = std::exp(-zeta * w * (tn - imp.time_s));
-    c += imp.amplitude * decay * std::cos(wd * imp.time_s);
-    s += imp.amplitude * decay * std::sin(wd * imp.time_s);
-  }
-  return std::hypot(c, s);
+  return std::abs(vibration_vector(seq.impulses(), w / kTwoPi, zeta, seq.last_time_s()));
 }
 
 }  // namespace
+
+std::complex<double> vibration_vector(std::span<const Impulse> impulses, double frequency_hz,
+                                      double zeta, double t_ref_s) {
+  // The exponent is referred to t_ref so that it never overflows for long sequences or high
+  // damping (every t_i <= t_ref in use).
+  const double w = rad_per_s(frequency_hz);
+  const double wd = w * std::sqrt(1.0 - zeta * zeta);
+  double c = 0.0;
+  double s = 0.0;
+  for (const Impulse& imp : impulses) {
+    const double decay = std::exp(-zeta * w * (t_ref_s - imp.time_s));
+    c += imp.amplitude * decay * std::cos(wd * imp.time_s);
+    s += imp.amplitude * decay * std::sin(wd * imp.time_s);
+  }
+  return {c, s};
+}
 
 double residual_vibration(const ImpulseSequence& seq, double frequency_hz, double zeta) {
   validate_mode("shaping::residual_vibration", frequency_hz, zeta);
@@ -88,23 +94,29 @@ void residual_vibration(const ImpulseSequence& seq, const double* frequency_hz, 
   }
 }
 
+std::vector<double> curve_frequencies(const char* where, double f_lo_hz, double f_hi_hz,
+                                      std::size_t count) {
+  require_positive(where, "f_lo_hz", f_lo_hz, "Hz");
+  require_positive(where, "f_hi_hz", f_hi_hz, "Hz");
+  if (!(f_hi_hz > f_lo_hz))
+    fail_input(where, "f_hi_hz = " + format_number(f_hi_hz) +
+                          " Hz must be > f_lo_hz = " + format_number(f_lo_hz) + " Hz");
+  require_count_at_least(where, "count", count, 2);
+  std::vector<double> f(count);
+  for (std::size_t k = 0; k < count; ++k)
+    f[k] = f_lo_hz + (f_hi_hz - f_lo_hz) * static_cast<double>(k) / static_cast<double>(count - 1);
+  return f;
+}
+
 std::vector<SensitivityPoint> sensitivity_curve(const ImpulseSequence& seq, double zeta,
                                                 double f_lo_hz, double f_hi_hz, std::size_t count) {
   constexpr const char* kWhere = "shaping::sensitivity_curve";
-  require_positive(kWhere, "f_lo_hz", f_lo_hz, "Hz");
-  require_positive(kWhere, "f_hi_hz", f_hi_hz, "Hz");
-  if (!(f_hi_hz > f_lo_hz))
-    fail_input(kWhere, "f_hi_hz = " + format_number(f_hi_hz) +
-                           " Hz must be > f_lo_hz = " + format_number(f_lo_hz) + " Hz");
-  require_count_at_least(kWhere, "count", count, 2);
+  const std::vector<double> freqs = curve_frequencies(kWhere, f_lo_hz, f_hi_hz, count);
   require_damping(kWhere, "zeta", zeta);
   std::vector<SensitivityPoint> out(count);
   const double g = std::abs(seq.gain());
-  for (std::size_t k = 0; k < count; ++k) {
-    const double f =
-        f_lo_hz + (f_hi_hz - f_lo_hz) * static_cast<double>(k) / static_cast<double>(count - 1);
-    out[k] = {f, unnormalised_residual(seq, rad_per_s(f), zeta) / g};
-  }
+  for (std::size_t k = 0; k < count; ++k)
+    out[k] = {freqs[k], unnormalised_residual(seq, rad_per_s(freqs[k]), zeta) / g};
   return out;
 }
 

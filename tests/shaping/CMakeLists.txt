@@ -4,5 +4,6 @@ quell_add_test(test_shaping
           test_square_jacobian.cpp
           test_band.cpp
           test_digital.cpp
+          test_streaming.cpp
   LIBS quell::shaping Eigen3::Eigen)
 quell_add_test(test_cap SOURCES test_cap.cpp LIBS quell::shaping quell::dynamics)
