@@ -50,10 +50,19 @@ void run_cap(const CapArgs& a) {
     fail_input(kWhere, "--humps = " + std::to_string(*a.humps) + " must be in [1, " +
                            std::to_string(shaping::kMaxCapHumps) + "]");
   const dynamics::TwoMassModel model{a.m1, a.m2, a.k};
+  // The report's script names (CAPZV, CVCAPZVD, ...) are accepted as family names too.
+  std::string family = a.family;
+  bool cv = a.cv;
+  if (family.rfind("cvcap", 0) == 0) {
+    family = family.substr(5);
+    cv = true;
+  } else if (family.rfind("cap", 0) == 0) {
+    family = family.substr(3);
+  }
   shaping::CapSpec spec;
-  spec.family = shaping::parse_cap_family(a.family);
-  spec.motion = a.cv ? shaping::CapMotion::kConstantVelocity : shaping::CapMotion::kRestToRest;
-  if (a.cv) {
+  spec.family = shaping::parse_cap_family(family);
+  spec.motion = cv ? shaping::CapMotion::kConstantVelocity : shaping::CapMotion::kRestToRest;
+  if (cv) {
     if (a.distance)
       fail_input(kWhere, "--distance is for rest-to-rest moves; with --cv give --velocity");
     if (!a.velocity) fail_input(kWhere, "--cv needs --velocity M_S (the final velocity, m/s)");
@@ -115,7 +124,7 @@ void run_cap(const CapArgs& a) {
   }
   nlohmann::ordered_json doc{{"schema", "quell.cap/1"},
                              {"family", shaping::to_string(spec.family)},
-                             {"motion", a.cv ? "constant-velocity" : "rest-to-rest"},
+                             {"motion", cv ? "constant-velocity" : "rest-to-rest"},
                              {"plant",
                               {{"m1_kg", model.m1_kg},
                                {"m2_kg", model.m2_kg},
@@ -124,7 +133,7 @@ void run_cap(const CapArgs& a) {
                                {"flexible_frequency_hz", model.flexible_frequency_hz()},
                                {"flexible_omega_rad_s", model.flexible_omega_rad_s()},
                                {"force_limit_n", a.umax}}}};
-  if (a.cv) {
+  if (cv) {
     doc["pulses"] = shaping::to_string(spec.pulses);
     doc["velocity_m_s"] = spec.velocity_m_s;
   } else {
@@ -166,7 +175,7 @@ void run_cap(const CapArgs& a) {
     return;
   }
   std::cout << "CAP " << shaping::to_string(spec.family)
-            << (a.cv ? " constant-velocity" : " rest-to-rest") << " shaper, flexible mode "
+            << (cv ? " constant-velocity" : " rest-to-rest") << " shaper, flexible mode "
             << format_number(model.flexible_frequency_hz()) << " Hz, force +-"
             << format_number(a.umax) << " N\n";
   std::cout << "  time_s                  amplitude  force_after_n\n";
@@ -190,11 +199,14 @@ void add_cap_command(CLI::App& app) {
   auto a = std::make_shared<CapArgs>();
   auto* cap = app.get_subcommand("shaper")->add_subcommand(
       "cap", "constant-amplitude (bang-bang) shaper for the two-mass model (m1, m2, spring k)");
-  cap->add_option("family", a->family, "zv, zvd or ei")->required();
+  cap->add_option("family", a->family,
+                  "zv, zvd or ei (or the report's script names capzv, capzvd, capei, cvcapzv, "
+                  "cvcapzvd, cvcapei)")
+      ->required();
   cap->add_flag("--cv", a->cv, "accelerate to a constant velocity instead of a rest-to-rest move");
-  cap->add_option("--m1", a->m1, "mass the force acts on, kg (> 0)")->required();
-  cap->add_option("--m2", a->m2, "mass at the far end of the spring, kg (> 0)")->required();
-  cap->add_option("--k", a->k, "spring stiffness, N/m (> 0)")->required();
+  cap->add_option("--m1,--mass1", a->m1, "mass the force acts on, kg (> 0)")->required();
+  cap->add_option("--m2,--mass2", a->m2, "mass at the far end of the spring, kg (> 0)")->required();
+  cap->add_option("--k,--stiffness", a->k, "spring stiffness, N/m (> 0)")->required();
   cap->add_option("--distance", a->distance, "rest-to-rest move distance, m (> 0)");
   cap->add_option("--velocity", a->velocity, "with --cv: final velocity, m/s (> 0)");
   cap->add_option("--umax", a->umax, "actuator force, N (> 0): the force is +-umax (or 0)")

@@ -327,3 +327,54 @@ TEST(Cli, FitMethodIsReportedAndItsMissesShown) {
   EXPECT_EQ(none.code, 1);
   EXPECT_THAT(none.err, HasSubstr("no fit"));
 }
+
+TEST(Cli, ReportScriptNamesForConstantAmplitudeShapers) {
+  // The spelling (CAPEI.gms etc.): capei --mass1 --mass2 --stiffness.
+  const CliRun r = quell("shaper cap capei --mass1 1 --mass2 1 --stiffness 1 --distance 1 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json d = json::parse(r.out);
+  EXPECT_EQ(d["family"], "ei");
+  EXPECT_EQ(d["motion"], "rest-to-rest");
+  ASSERT_EQ(d["switches"].size(), 7u);
+  EXPECT_NEAR(d["switches"][6]["time_s"].get<double>(), 5.8930, 5e-5);  // report, 7-pulse EI
+  const CliRun cv =
+      quell("shaper cap cvcapzv --mass1 1 --mass2 1 --stiffness 1 --velocity 1 --json");
+  ASSERT_EQ(cv.code, 0) << cv.err;
+  EXPECT_EQ(json::parse(cv.out)["motion"], "constant-velocity");
+  EXPECT_EQ(quell("shaper cap capzz --mass1 1 --mass2 1 --stiffness 1 --distance 1").code, 2);
+}
+
+TEST(Cli, DigitalShaperFeedsTheStreamingFilter) {
+  // The digital form (integer steps) is what the real-time filter consumes: an exact digital
+  // ZVD streamed over a step ends at the step's value and has the shaper's length.
+  const auto shaper = temp_dir() / "digital-zvd.json";
+  const auto in = temp_dir() / "step.csv";
+  const auto out = temp_dir() / "shaped.csv";
+  const CliRun d = quell("shaper digital zvd --freq 2.88 --dt 0.01 --method exact --json > '" +
+                         shaper.string() + "'");
+  ASSERT_EQ(d.code, 0) << d.err;
+  {
+    std::ofstream f(in);
+    f << "t_s,x\n";
+    for (int i = 0; i <= 200; ++i) f << i * 0.01 << ',' << (i >= 10 ? 1.0 : 0.0) << '\n';
+  }
+  const CliRun s = quell("shaper stream --from '" + shaper.string() + "' --dt 0.01 --in '" +
+                         in.string() + "' --out '" + out.string() + "'");
+  ASSERT_EQ(s.code, 0) << s.err;
+  std::ifstream f(out);
+  std::string line, last;
+  int rows = 0;
+  std::getline(f, line);  // header
+  while (std::getline(f, line)) {
+    last = line;
+    ++rows;
+  }
+  EXPECT_GT(rows, 201);
+  EXPECT_NEAR(std::stod(last.substr(last.find(',') + 1)), 1.0, 1e-12);
+  // A continuous (off-grid) shaper is refused by the filter, not rounded.
+  const auto cont = temp_dir() / "zvd.json";
+  ASSERT_EQ(quell("shaper design zvd --freq 2.88 --json > '" + cont.string() + "'").code, 0);
+  const CliRun refused = quell("shaper stream --from '" + cont.string() + "' --dt 0.01 --in '" +
+                               in.string() + "' --out '" + out.string() + "-x'");
+  EXPECT_EQ(refused.code, 2);
+}
