@@ -33,6 +33,10 @@ struct ProfileArgs {
   bool json = false;
   std::optional<std::string> csv;
   double rate_hz = 1000.0;
+  bool tune = false;  // the spelling of `quell profile tune KIND ...`
+  double zeta = 0.0;
+  std::optional<std::string> shaper;
+  std::optional<std::string> svg;
 };
 
 /// The value of an option that `quell profile KIND` requires (checked here, not by CLI11, so
@@ -443,8 +447,33 @@ void add_profile_command(CLI::App& app) {
   cmd->add_flag("--json", a->json, "print a quell.profile/1 JSON document");
   cmd->add_option("--csv", a->csv, "write t_s,x_m,v_m_s,a_m_s2,j_m_s3 samples to this file");
   cmd->add_option("--rate", a->rate_hz, "sample rate of the CSV, Hz")->capture_default_str();
+  cmd->add_flag("--tune", a->tune,
+                "tune the move for zero vibration at --freq (the same as `quell profile tune`)");
+  cmd->add_option("--zeta", a->zeta, "with --tune: damping ratio of the mode in [0, 1)");
+  cmd->add_option("--shaper", a->shaper, "with --tune: also shape with this family");
+  cmd->add_option("--svg", a->svg, "with --tune: write the sensitivity curve as SVG");
   cmd->callback([a, cmd] {
-    if (cmd->get_subcommands().empty()) run_profile(*a);
+    if (!cmd->get_subcommands().empty()) return;
+    if (!a->tune) {
+      if (a->zeta != 0.0 || a->shaper || a->svg)
+        fail_input("quell profile", "--zeta, --shaper and --svg go with --tune");
+      run_profile(*a);
+      return;
+    }
+    if (a->csv)
+      fail_input("quell profile", "--csv writes the untuned move; it does not go with --tune");
+    VibrationArgs v;
+    v.kind = a->kind;
+    v.distance_m = required(a->distance_m, "--distance");
+    v.v_max = required(a->v_max, "--vmax");
+    v.a_max = required(a->a_max, "--amax");
+    v.jerk = a->jerk;
+    v.freq_hz = required(a->freq_hz, "--freq");
+    v.zeta = a->zeta;
+    v.json = a->json;
+    v.svg = a->svg;
+    v.shaper = a->shaper;
+    run_tune(v);
   });
   add_predict_and_tune(*cmd);
   add_table(*cmd);

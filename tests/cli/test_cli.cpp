@@ -378,3 +378,15 @@ TEST(Cli, DigitalShaperFeedsTheStreamingFilter) {
                                in.string() + "' --out '" + out.string() + "-x'");
   EXPECT_EQ(refused.code, 2);
 }
+
+TEST(Cli, ProfileTuneFlagIsTheTuneCommand) {
+  const std::string args = "trapezoid --distance 1 --vmax 1 --amax 2 --freq 2 --json";
+  const CliRun flag = quell("profile " + args + " --tune");
+  const CliRun sub = quell("profile tune " + args);
+  ASSERT_EQ(flag.code, 0) << flag.err;
+  EXPECT_EQ(flag.out, sub.out);
+  EXPECT_EQ(json::parse(flag.out)["schema"], "quell.profile-tuning/1");
+  EXPECT_EQ(quell("profile trapezoid --distance 1 --vmax 1 --amax 2 --zeta 0.1").code, 2);
+  EXPECT_EQ(quell("profile trapezoid --distance 1 --vmax 1 --amax 2 --freq 2 --tune --csv x").code,
+            2);
+}
