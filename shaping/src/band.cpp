@@ -112,7 +112,7 @@ void check_band(const char* where, double f_lo_hz, double f_hi_hz) {
 // SI for one impulse count: sampled limits, then exchange rounds adding the curve's local
 // maxima until the whole band holds.
 Expected<BandShaper> si_with(std::size_t n, double f_m, double zeta, double vtol, double lo,
-                             double hi) {
+                             double hi, bool long_budget) {
   constexpr double kSlack = 1e-11;
   ConstrainedProblem p = band_problem(n, grid(lo, hi, zeta, vtol, 4 * n + 4));
   const std::size_t base = p.limits.size();
@@ -124,6 +124,7 @@ Expected<BandShaper> si_with(std::size_t n, double f_m, double zeta, double vtol
     std::optional<ConstrainedSolution> first;
     std::string reason;
     for (const int budget : {400, 6000}) {
+      if (budget > 400 && !long_budget) break;
       p.max_evaluations = budget;
       for (const SquareState& s : starts(n, vtol, lo, hi)) {
         auto sol = solve_constrained(p, f_m, zeta, s);
@@ -206,7 +207,9 @@ Expected<BandShaper> solve_si(double frequency_hz, double zeta, double vtol, dou
   std::optional<BandShaper> best;
   std::string reasons;
   for (int n = first; n <= 8; ++n) {
-    auto r = si_with(static_cast<std::size_t>(n), frequency_hz, zeta, vtol, lo, hi);
+    // The extra impulse after a success is a cheap try (small budget): its optimum is often
+    // the n-impulse one with an impulse vanishing, where SLSQP converges slowly.
+    auto r = si_with(static_cast<std::size_t>(n), frequency_hz, zeta, vtol, lo, hi, !best);
     if (r) {
       r->tree_impulses = first;
       if (!best || r->objective < best->objective - 1e-12) best = std::move(*r);

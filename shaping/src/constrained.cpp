@@ -51,12 +51,12 @@ struct Evaluator {
 
   // C_k, S_k and their gradients (by the optimiser's variables) at the given vector problem.
   void vectors(const SquareProblem& vp, const std::vector<double>& z, Eigen::VectorXd& values,
-               RowMatrix& jac) const {
+               RowMatrix& jac, bool with_jacobian) const {
     const auto rows = static_cast<Eigen::Index>(equation_count(vp));
     const auto cols = static_cast<Eigen::Index>(amp_and_time_columns());
     values.resize(rows);
-    jac.resize(rows, cols);
-    evaluate_equations(vp, zeta, z.data(), values.data(), jac.data());
+    if (with_jacobian) jac.resize(rows, cols);
+    evaluate_equations(vp, zeta, z.data(), values.data(), with_jacobian ? jac.data() : nullptr);
   }
 
   void equality_values(const double* x, double* out, double* grad) const {
@@ -80,7 +80,7 @@ struct Evaluator {
     if (!problem->limits.empty()) {
       Eigen::VectorXd values;
       RowMatrix jac;
-      vectors(limit_vectors, z, values, jac);
+      vectors(limit_vectors, z, values, jac, grad != nullptr);
       for (std::size_t j = 0; j < problem->limits.size(); ++j) {
         const double l2 = problem->limits[j].level * problem->limits[j].level;
         const double c = values(static_cast<Eigen::Index>(1 + 2 * j));
@@ -133,7 +133,7 @@ struct Evaluator {
     const std::vector<double> z = full(x);
     Eigen::VectorXd values;
     RowMatrix jac;
-    vectors(sample_vectors, z, values, jac);
+    vectors(sample_vectors, z, values, jac, grad != nullptr);
     const double w = 1.0 / static_cast<double>(problem->samples.size());
     double f = 0.0;
     Eigen::RowVectorXd gr = Eigen::RowVectorXd::Zero(v);
@@ -141,7 +141,8 @@ struct Evaluator {
       const auto rc = static_cast<Eigen::Index>(1 + 2 * j), rs = rc + 1;
       const double c = values(rc), s = values(rs);
       f += w * (c * c + s * s);
-      gr += (2.0 * w) * (c * jac.row(rc).leftCols(v) + s * jac.row(rs).leftCols(v));
+      if (grad != nullptr)
+        gr += (2.0 * w) * (c * jac.row(rc).leftCols(v) + s * jac.row(rs).leftCols(v));
     }
     if (grad != nullptr) Eigen::Map<Eigen::RowVectorXd>(grad, v) = gr;
     return f;
