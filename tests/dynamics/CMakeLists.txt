@@ -1,3 +1,5 @@
 quell_add_test(test_dynamics SOURCES test_simulate.cpp LIBS quell::dynamics quell::shaping)
 quell_add_test(test_two_mass SOURCES test_two_mass.cpp LIBS quell::dynamics)
 quell_add_test(test_dynamics_digital SOURCES test_digital_simulation.cpp LIBS quell::dynamics quell::shaping)
+quell_add_test(test_state_space SOURCES test_state_space.cpp LIBS quell::dynamics)
+quell_add_test(test_closed_loop SOURCES test_closed_loop.cpp LIBS quell::dynamics quell::shaping)
