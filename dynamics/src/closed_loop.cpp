@@ -73,8 +73,9 @@ std::vector<std::complex<double>> GridShaper::zeros() const {
 
 std::optional<std::string> GridShaper::inverse_obstacle() const {
   if (taps_.front() == 0.0)
-    return std::string("the shaper's first impulse is not at step 0, so S^-1 would have to "
-                       "predict the measurement (not causal)");
+    return std::string(
+        "the shaper's first impulse is not at step 0, so S^-1 would have to "
+        "predict the measurement (not causal)");
   double worst = 0.0;
   for (const auto& z : zeros()) worst = std::max(worst, std::abs(z));
   if (worst >= 1.0 - 1e-9)

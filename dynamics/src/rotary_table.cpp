@@ -85,14 +85,14 @@ Expected<RotaryComparison> rotary_table_comparison(const RotaryTableSetup& setup
   constexpr const char* kWhere = "dynamics::rotary_table_comparison";
   setup.validate(kWhere);
   const RotaryTable orig = rotary_table(setup, 1.0);
-  const RotaryTable heavy = rotary_table(setup, 1.0 / (setup.frequency_shift * setup.frequency_shift));
+  const RotaryTable heavy =
+      rotary_table(setup, 1.0 / (setup.frequency_shift * setup.frequency_shift));
   if (std::abs(orig.mode.frequency_hz - setup.mode_frequency_hz) > 1e-6 ||
       std::abs(orig.mode.zeta - setup.mode_zeta) > 1e-6)
-    return no_solution("the table model could not be tuned to " +
-                       format_number(setup.mode_frequency_hz) + " Hz, zeta " +
-                       format_number(setup.mode_zeta) + " (reached " +
-                       format_number(orig.mode.frequency_hz) + " Hz, zeta " +
-                       format_number(orig.mode.zeta) + ")");
+    return no_solution(
+        "the table model could not be tuned to " + format_number(setup.mode_frequency_hz) +
+        " Hz, zeta " + format_number(setup.mode_zeta) + " (reached " +
+        format_number(orig.mode.frequency_hz) + " Hz, zeta " + format_number(orig.mode.zeta) + ")");
   RotaryComparison out;
   out.setup = setup;
   out.spring_n_m_per_rad = orig.spring;
@@ -149,10 +149,10 @@ Expected<RotaryComparison> rotary_table_comparison(const RotaryTableSetup& setup
     // the ratio to the unshaped run is the report's V (DIGEST section 2); the FFT is read at
     // the ringing (damped) frequency of the mode.
     const double start = profile.duration_s() + c.seq.last_time_s();
-    const double a = fft_mode_amplitude(y, start, setup.fft_samples,
-                                        orig.mode.s.imag() / kTwoPi, setup.move_rad);
-    const double ah = fft_mode_amplitude(yh, start, setup.fft_samples,
-                                         heavy.mode.s.imag() / kTwoPi, setup.move_rad);
+    const double a = fft_mode_amplitude(y, start, setup.fft_samples, orig.mode.s.imag() / kTwoPi,
+                                        setup.move_rad);
+    const double ah = fft_mode_amplitude(yh, start, setup.fft_samples, heavy.mode.s.imag() / kTwoPi,
+                                         setup.move_rad);
     if (c.name == "none") base = a;
     row.vibration_pct = 100.0 * a / base;
     row.vibration_pct_shifted = 100.0 * ah / base;

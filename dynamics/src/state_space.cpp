@@ -210,8 +210,10 @@ std::complex<double> frequency_response(const StateSpace& model, Eigen::Index ou
                            " out of range");
   const std::complex<double> jw(0.0, rad_per_s(frequency_hz));
   const Eigen::Index n = model.states();
-  const Eigen::MatrixXcd m = jw * Eigen::MatrixXcd::Identity(n, n) - model.a.cast<std::complex<double>>();
-  const Eigen::VectorXcd x = m.partialPivLu().solve(model.b.col(input).cast<std::complex<double>>());
+  const Eigen::MatrixXcd m =
+      jw * Eigen::MatrixXcd::Identity(n, n) - model.a.cast<std::complex<double>>();
+  const Eigen::VectorXcd x =
+      m.partialPivLu().solve(model.b.col(input).cast<std::complex<double>>());
   return (model.c.row(output).cast<std::complex<double>>() * x)(0) + model.d(output, input);
 }
 
@@ -227,7 +229,8 @@ StateSpaceResponse simulate(const DiscreteStateSpace& model, const std::vector<d
   out.outputs.assign(p, std::vector<double>(u.size()));
   Eigen::VectorXd x = Eigen::VectorXd::Zero(n), xn(n);
   for (std::size_t k = 0; k < u.size(); ++k) {
-    for (Eigen::Index o = 0; o < p; ++o) out.outputs[o][k] = model.c.row(o).dot(x) + model.d(o, 0) * u[k];
+    for (Eigen::Index o = 0; o < p; ++o)
+      out.outputs[o][k] = model.c.row(o).dot(x) + model.d(o, 0) * u[k];
     if (k + 1 == u.size()) break;
     xn.noalias() = model.phi * x + model.gamma0.col(0) * u[k];
     if (hold == Hold::kFirst) xn.noalias() += model.gamma1.col(0) * (u[k + 1] - u[k]);

@@ -19,10 +19,10 @@ double fft_mode_amplitude(const Signal& response, double t_start_s, std::size_t 
   require_count_at_least(kWhere, "samples", samples, 2);
   const double k0 = std::ceil((t_start_s - response.t0_s) / response.dt_s - 1e-9);
   if (k0 < 0.0 || k0 + static_cast<double>(samples) > static_cast<double>(response.size()))
-    fail_input(kWhere, "the window of " + std::to_string(samples) + " samples from t_start_s = " +
-                           format_number(t_start_s) + " s does not fit in the record (" +
-                           std::to_string(response.size()) + " samples from " +
-                           format_number(response.t0_s) + " s)");
+    fail_input(kWhere, "the window of " + std::to_string(samples) +
+                           " samples from t_start_s = " + format_number(t_start_s) +
+                           " s does not fit in the record (" + std::to_string(response.size()) +
+                           " samples from " + format_number(response.t0_s) + " s)");
   const auto start = static_cast<std::size_t>(k0);
   const double dphi = -2.0 * std::numbers::pi * frequency_hz * response.dt_s;
   std::complex<double> acc = 0.0;

@@ -39,7 +39,9 @@ LoopSettings pd(double kp, double kd) {
   s.gains = {kp, 0.0, kd};
   return s;
 }
-StateSpace table_payload() { return n_mass_chain({{1.0, 0.2}, {80.0}, {0.3}}); }
+StateSpace table_payload() {
+  return n_mass_chain({{1.0, 0.2}, {80.0}, {0.3}});
+}
 
 std::vector<double> ramp_move(std::size_t n, double dt) {
   std::vector<double> r(n);
@@ -55,7 +57,8 @@ std::vector<double> ramp_move(std::size_t n, double dt) {
 TEST(ClosedLoop, AlphaOneEqualsShapingOutsideTheLoop) {
   const double dt = 1e-3;
   // Two ZVs convolved (a ZVD-like grid shaper) for the payload mode near 3.2 Hz.
-  const ImpulseSequence s = quell::shaping::convolve(grid_zv(156, dt, 0.05), grid_zv(156, dt, 0.05));
+  const ImpulseSequence s =
+      quell::shaping::convolve(grid_zv(156, dt, 0.05), grid_zv(156, dt, 0.05));
   LoopSettings inside = pd(400.0, 40.0);
   inside.shaper = s;
   inside.alpha = 1.0;
@@ -146,8 +149,8 @@ TEST(ClosedLoop, Case2ShaperWithinTheBandwidthCostsMarginAndAlphaRestoresIt) {
     // L = C P [(1 - alpha) S + alpha], checked at a few frequencies.
     for (double f : {0.3, 2.0, 11.0}) {
       const GridShaper g(*s.shaper, 1e-3);
-      const auto expect =
-          cl->controller_response(f) * cl->plant_response(f) * ((1 - alpha) * g.response(f) + alpha);
+      const auto expect = cl->controller_response(f) * cl->plant_response(f) *
+                          ((1 - alpha) * g.response(f) + alpha);
       EXPECT_LT(std::abs(cl->loop_gain(f) - expect), 1e-12 * std::abs(expect));
     }
   }
@@ -226,7 +229,8 @@ TEST(ClosedLoop, RefusesUnrealisableInversesAndOffGridShapers) {
 TEST(Vibration, FftAmplitudeAndSettlingOfClosedForms) {
   const double dt = 0.002, f = 2.0;
   quell::Signal s{0.0, dt, {}};
-  for (int k = 0; k < 3000; ++k) s.values.push_back(1.0 + 0.3 * std::sin(2 * kPi * f * k * dt + 0.4));
+  for (int k = 0; k < 3000; ++k)
+    s.values.push_back(1.0 + 0.3 * std::sin(2 * kPi * f * k * dt + 0.4));
   // 1000 samples = 2 s = 4 whole periods: the magnitude is the amplitude exactly.
   EXPECT_NEAR(fft_mode_amplitude(s, 0.5, 1000, f, 1.0), 0.3, 1e-12);
   // Decay exp(-t): |y - 1| <= 0.02 from t = ln(50) on (envelope; the sample after).

@@ -66,8 +66,8 @@ TEST(StateSpace, RandomChainsMatchTheGeneralisedEigenproblem) {
     const auto f = pole_frequencies_hz(n_mass_chain(c));
     const auto g = chain_natural_frequencies_hz(c);
     for (std::size_t i = 1; i < g.size(); ++i)
-      EXPECT_NEAR(f[f.size() - g.size() + i], g[i], 1e-8 * g[i]) << "seed " << seed << " trial "
-                                                                  << trial;
+      EXPECT_NEAR(f[f.size() - g.size() + i], g[i], 1e-8 * g[i])
+          << "seed " << seed << " trial " << trial;
   }
 }
 
@@ -100,7 +100,8 @@ TEST(StateSpace, ModeSumAxisFirstOrderHoldMatchesAxisSimulator) {
   const AxisModel axis{{{1.0, 0.05, 0.7}, {3.3, 0.02, 0.3}}, ModeForm::kSpringDamper};
   const double dt = 0.004;
   quell::Signal cmd{0.0, dt, {}};
-  for (int k = 0; k < 1000; ++k) cmd.values.push_back(std::sin(0.01 * k) * std::min(1.0, k / 300.0));
+  for (int k = 0; k < 1000; ++k)
+    cmd.values.push_back(std::sin(0.01 * k) * std::min(1.0, k / 300.0));
   const quell::Signal ref = quell::dynamics::simulate(axis, cmd);
   // AxisSimulator starts at rest on the first command (0 here): the same initial state.
   const auto r = simulate(discretize(mode_sum_axis(axis), dt), cmd.values, Hold::kFirst);
@@ -131,12 +132,21 @@ TEST(StateSpace, DampedChainPolesHaveTheDampingOfTheModalEquation) {
 }
 
 TEST(StateSpace, RejectsBadParameters) {
-  EXPECT_THAT([] { n_mass_chain({{1.0, 1.0}, {}, {}}); },
-              testing::ThrowsMessage<std::invalid_argument>(HasSubstr("masses - 1")));
-  EXPECT_THAT([] { n_mass_chain({{1.0, -2.0}, {3.0}, {}}); },
-              testing::ThrowsMessage<std::invalid_argument>(HasSubstr("masses_kg[1] = -2")));
-  EXPECT_THAT([] { n_mass_chain({{1.0, 2.0}, {3.0}, {-1.0}}); },
-              testing::ThrowsMessage<std::invalid_argument>(HasSubstr("dampers_n_s_per_m[0]")));
+  EXPECT_THAT(
+      [] {
+        n_mass_chain({{1.0, 1.0}, {}, {}});
+      },
+      testing::ThrowsMessage<std::invalid_argument>(HasSubstr("masses - 1")));
+  EXPECT_THAT(
+      [] {
+        n_mass_chain({{1.0, -2.0}, {3.0}, {}});
+      },
+      testing::ThrowsMessage<std::invalid_argument>(HasSubstr("masses_kg[1] = -2")));
+  EXPECT_THAT(
+      [] {
+        n_mass_chain({{1.0, 2.0}, {3.0}, {-1.0}});
+      },
+      testing::ThrowsMessage<std::invalid_argument>(HasSubstr("dampers_n_s_per_m[0]")));
   EXPECT_THAT([] { discretize(two_mass({}), 0.0); },
               testing::ThrowsMessage<std::invalid_argument>(HasSubstr("dt_s = 0")));
   EXPECT_THAT([] { (void)two_mass({}).output_index("x9_m"); },

@@ -32,8 +32,8 @@ struct RotaryTableSetup {
   double move_rad = 1.0;           ///< report: a one radian move
   double v_max_rad_s = 10.0;       ///< trapezoid limits (FIG. 41's table: 10 rad/s, 15 rad/s^2)
   double a_max_rad_s2 = 15.0;
-  double frequency_shift = 0.75;  ///< extra-mass case: frequency ratio (report: 25 % lower)
-  double record_s = 6.0;          ///< simulated time per run, s
+  double frequency_shift = 0.75;   ///< extra-mass case: frequency ratio (report: 25 % lower)
+  double record_s = 6.0;           ///< simulated time per run, s
   std::size_t fft_samples = 1024;  ///< report: 1024 point FFT
   double peak = 1.0;               ///< negative shapers' peak partial sum P
   double vtol = 0.05;              ///< negative EI's vibration limit V
