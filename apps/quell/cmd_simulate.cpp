@@ -186,9 +186,9 @@ void run_simulate(const SimulateArgs& a) {
     spec.vtol = a.vtol;
     shaping::ImpulseSequence seq;
     if (a.inside) {
-      const auto d = value_or_fail(shaping::design_digital(
-          family, {spec.mode}, shaping::MultiMode::kConvolve, spec, dt,
-          shaping::parse_digital_method(a.grid)));
+      const auto d =
+          value_or_fail(shaping::design_digital(family, {spec.mode}, shaping::MultiMode::kConvolve,
+                                                spec, dt, shaping::parse_digital_method(a.grid)));
       seq = d.sequence;
       loop.shaper = seq;
       loop.alpha = a.alpha;
@@ -235,7 +235,8 @@ void run_simulate(const SimulateArgs& a) {
   metrics["unshaped_settling_time_2pct_s"] = settle_u ? Json(*settle_u) : Json(nullptr);
   const double window_s = static_cast<double>(a.fft_samples) * dt;
   if (command_end + window_s <= a.duration) {
-    const double v = dynamics::fft_mode_amplitude(y, command_end, a.fft_samples, f_ring, a.distance);
+    const double v =
+        dynamics::fft_mode_amplitude(y, command_end, a.fft_samples, f_ring, a.distance);
     const double vu =
         dynamics::fft_mode_amplitude(yu, profile.duration_s(), a.fft_samples, f_ring, a.distance);
     metrics["vibration_amplitude"] = v;
@@ -244,13 +245,15 @@ void run_simulate(const SimulateArgs& a) {
     metrics["fft"] = {{"frequency_hz", f_ring},
                       {"samples", a.fft_samples},
                       {"window_start_s", command_end},
-                      {"note", "magnitude at the mode's ringing frequency, window from where the "
-                               "command comes to rest"}};
+                      {"note",
+                       "magnitude at the mode's ringing frequency, window from where the "
+                       "command comes to rest"}};
   } else {
     metrics["vibration_amplitude"] = nullptr;
     metrics["vibration_reason"] = "the " + std::to_string(a.fft_samples) +
                                   "-sample FFT window after the command does not fit in "
-                                  "--duration " + format_number(a.duration) + " s";
+                                  "--duration " +
+                                  format_number(a.duration) + " s";
   }
   double peak = 0.0;
   for (double e : r.effort) peak = std::max(peak, std::abs(e));
@@ -292,10 +295,17 @@ void run_simulate(const SimulateArgs& a) {
     print_json(doc);
     return;
   }
-  std::cout << m.name << ": dominant closed-loop mode " << format_number(dom.frequency_hz)
-            << " Hz, zeta " << format_number(dom.zeta) << "\n"
-            << "settling (2 %) " << (settle ? format_number(*settle) + " s" : "not settled")
-            << ", unshaped " << (settle_u ? format_number(*settle_u) + " s" : "not settled");
+  auto secs = [](const std::optional<double>& v) {
+    std::ostringstream o;
+    if (v)
+      o << std::fixed << std::setprecision(3) << *v << " s";
+    else
+      o << "not settled";
+    return o.str();
+  };
+  std::cout << std::setprecision(4) << m.name << ": dominant closed-loop mode " << dom.frequency_hz
+            << " Hz, zeta " << dom.zeta << "\n"
+            << "settling (2 %) " << secs(settle) << ", unshaped " << secs(settle_u);
   if (metrics.contains("vibration_pct_of_unshaped"))
     std::cout << ", vibration " << metrics["vibration_pct_of_unshaped"].get<double>()
               << " % of unshaped";
@@ -316,35 +326,38 @@ void run_rotary(const RotaryArgs& a) {
                     {"settling_time_s", settle(r.settle_s)},
                     {"shifted_vibration_pct", r.vibration_pct_shifted},
                     {"shifted_settling_time_s", settle(r.settle_s_shifted)}});
-  const Json doc{
-      {"schema", "quell.rotary_table/1"},
-      {"model",
-       {{"table_inertia_kg_m2", setup.table_inertia},
-        {"payload_inertia_kg_m2", setup.payload_inertia},
-        {"spring_n_m_per_rad", c.spring_n_m_per_rad},
-        {"damper_n_m_s_per_rad", c.damper_n_m_s_per_rad},
-        {"servo_rate_hz", setup.servo_rate_hz},
-        {"kp", c.gains.kp},
-        {"kd", c.gains.kd}}},
-      {"mode", {{"frequency_hz", c.mode.frequency_hz}, {"zeta", c.mode.zeta}}},
-      {"shifted_mode", {{"frequency_hz", c.shifted_mode.frequency_hz}, {"zeta", c.shifted_mode.zeta}}},
-      {"move", {{"distance_rad", setup.move_rad}, {"v_max_rad_s", setup.v_max_rad_s},
-                {"a_max_rad_s2", setup.a_max_rad_s2}, {"profile", "trapezoidal"}}},
-      {"fft_samples", setup.fft_samples},
-      {"record_s", setup.record_s},
-      {"rows", rows},
-      {"note", "simulation of an exactly known linear model: shapers meet their design residual "
-               "(0 for zvd/negzv/negzvd, V for negei); the experiment's residuals (0.6-5.8 %) "
-               "come from identification error, unmodelled modes and nonlinearity, which a "
-               "simulation does not have unless they are modelled"}};
+  const Json doc{{"schema", "quell.rotary_table/1"},
+                 {"model",
+                  {{"table_inertia_kg_m2", setup.table_inertia},
+                   {"payload_inertia_kg_m2", setup.payload_inertia},
+                   {"spring_n_m_per_rad", c.spring_n_m_per_rad},
+                   {"damper_n_m_s_per_rad", c.damper_n_m_s_per_rad},
+                   {"servo_rate_hz", setup.servo_rate_hz},
+                   {"kp", c.gains.kp},
+                   {"kd", c.gains.kd}}},
+                 {"mode", {{"frequency_hz", c.mode.frequency_hz}, {"zeta", c.mode.zeta}}},
+                 {"shifted_mode",
+                  {{"frequency_hz", c.shifted_mode.frequency_hz}, {"zeta", c.shifted_mode.zeta}}},
+                 {"move",
+                  {{"distance_rad", setup.move_rad},
+                   {"v_max_rad_s", setup.v_max_rad_s},
+                   {"a_max_rad_s2", setup.a_max_rad_s2},
+                   {"profile", "trapezoidal"}}},
+                 {"fft_samples", setup.fft_samples},
+                 {"record_s", setup.record_s},
+                 {"rows", rows},
+                 {"note",
+                  "simulation of an exactly known linear model: shapers meet their design residual "
+                  "(0 for zvd/negzv/negzvd, V for negei); the experiment's residuals (0.6-5.8 %) "
+                  "come from identification error, unmodelled modes and nonlinearity, which a "
+                  "simulation does not have unless they are modelled"}};
   if (a.json) {
     print_json(doc);
     return;
   }
-  std::cout << "Rotary table (simulated): mode " << format_number(c.mode.frequency_hz)
-            << " Hz, zeta " << format_number(c.mode.zeta) << "; extra mass "
-            << format_number(c.shifted_mode.frequency_hz) << " Hz, zeta "
-            << format_number(c.shifted_mode.zeta) << "\n";
+  std::cout << std::setprecision(4) << "Rotary table (simulated): mode " << c.mode.frequency_hz
+            << " Hz, zeta " << c.mode.zeta << "; extra mass " << c.shifted_mode.frequency_hz
+            << " Hz, zeta " << c.shifted_mode.zeta << " (vibration: % of the unshaped original)\n";
   std::cout << std::left << std::setw(10) << "shaper" << std::right << std::setw(10) << "length_s"
             << std::setw(12) << "vib_%" << std::setw(12) << "settle_s" << std::setw(14)
             << "shift_vib_%" << std::setw(14) << "shift_settle" << '\n';
@@ -359,9 +372,8 @@ void run_rotary(const RotaryArgs& a) {
     };
     std::cout << std::left << std::setw(10) << r.shaper << std::right << std::fixed
               << std::setprecision(3) << std::setw(10) << r.length_s << std::setprecision(2)
-              << std::setw(12) << r.vibration_pct << std::setw(12) << s(r.settle_s)
-              << std::setw(14) << r.vibration_pct_shifted << std::setw(14)
-              << s(r.settle_s_shifted) << '\n';
+              << std::setw(12) << r.vibration_pct << std::setw(12) << s(r.settle_s) << std::setw(14)
+              << r.vibration_pct_shifted << std::setw(14) << s(r.settle_s_shifted) << '\n';
   }
 }
 
