@@ -84,9 +84,9 @@ TEST(CliSimulate, BadInputAndNoSolution) {
   EXPECT_EQ(model.code, 2);
   EXPECT_THAT(model.err, HasSubstr("twomass, chain3, rotary"));
   // An undamped ZV has zeros on the unit circle: S^-1 is refused (no solution, exit 1).
-  const CliRun inv =
-      quell("simulate --model twomass --shaper zv --shaper-zeta 0 --shaper-freq 2.5 --inside "
-            "--grid nearest --alpha 1");
+  const CliRun inv = quell(
+      "simulate --model twomass --shaper zv --shaper-zeta 0 --shaper-freq 2.5 --inside "
+      "--grid nearest --alpha 1");
   EXPECT_EQ(inv.code, 1) << inv.err;
   EXPECT_THAT(inv.err, HasSubstr("unit circle"));
 }
