@@ -12,3 +12,6 @@ quell_add_test(test_cli_profiles SOURCES test_cli_profiles.cpp
   LIBS nlohmann_json::nlohmann_json quell_test_support)
 target_compile_definitions(test_cli_profiles PRIVATE QUELL_BINARY="$<TARGET_FILE:quell>")
 add_dependencies(test_cli_profiles quell)
+quell_add_test(test_cli_simulate SOURCES test_cli_simulate.cpp LIBS nlohmann_json::nlohmann_json quell_test_support)
+target_compile_definitions(test_cli_simulate PRIVATE QUELL_BINARY="$<TARGET_FILE:quell>")
+add_dependencies(test_cli_simulate quell)
