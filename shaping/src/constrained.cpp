@@ -86,9 +86,13 @@ struct Evaluator {
         const double c = values(static_cast<Eigen::Index>(1 + 2 * j));
         const double s = values(static_cast<Eigen::Index>(2 + 2 * j));
         out[k] = (c * c + s * s) / l2 - 1.0;
+        // The vectors depend on amplitudes and times only (the first columns); zero and hump
+        // ratio columns of the gradient stay 0.
+        const Eigen::Index w = std::min(v, jac.cols());
         if (grad != nullptr)
-          g.row(k) = (2.0 / l2) * (c * jac.row(static_cast<Eigen::Index>(1 + 2 * j)).leftCols(v) +
-                                   s * jac.row(static_cast<Eigen::Index>(2 + 2 * j)).leftCols(v));
+          g.row(k).head(w) =
+              (2.0 / l2) * (c * jac.row(static_cast<Eigen::Index>(1 + 2 * j)).head(w) +
+                            s * jac.row(static_cast<Eigen::Index>(2 + 2 * j)).head(w));
         ++k;
       }
     }
