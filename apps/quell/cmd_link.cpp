@@ -61,34 +61,33 @@ nlohmann::ordered_json rectangle_json(const geometry::BoundingBox& b) {
   return {{"min", xy(b.min)}, {"max", xy(b.max)}};
 }
 
-// Footprint outlines: a box's rectangle; every projected triangle edge of a mesh, with gaps.
-io::Series outline(const planner::Fixture& f) {
+}  // namespace
+
+// Footprint outlines (planner::footprint_outlines) as one series, polylines separated by gaps.
+io::Series fixture_series(const planner::Fixture& f) {
   io::Series s;
   s.label = f.name;
   s.color = "#555555";
   s.width_px = 1.0;
-  auto add = [&s](const geometry::Point& p) {
-    s.x.push_back(p.x());
-    s.y.push_back(p.y());
-  };
-  if (const auto* b = std::get_if<planner::BoxFootprint>(&f.shape)) {
-    for (const geometry::Point& p : {b->min, geometry::Point(b->max.x(), b->min.y()), b->max,
-                                     geometry::Point(b->min.x(), b->max.y()), b->min})
-      add(p);
-  } else {
-    const auto& m = std::get<planner::TriangleMesh>(f.shape);
-    for (const auto& t : m.triangles) {
-      for (const int k : {0, 1, 2, 0}) add(m.vertices[t[k]].head<2>());
-      add(geometry::Point(NAN, NAN));
+  for (const auto& ring : planner::footprint_outlines(f)) {
+    if (!s.x.empty()) {
+      s.x.push_back(NAN);
+      s.y.push_back(NAN);
+    }
+    for (const geometry::Point& p : ring) {
+      s.x.push_back(p.x());
+      s.y.push_back(p.y());
     }
   }
   return s;
 }
 
+namespace {
+
 void write_link_svg(const std::string& path, const planner::CollisionWorld& world,
                     const planner::Link& link) {
   std::vector<io::Series> series;
-  for (const planner::Fixture& f : world.fixtures()) series.push_back(outline(f));
+  for (const planner::Fixture& f : world.fixtures()) series.push_back(fixture_series(f));
   io::Series l;
   l.label = "link (" + link.method + ")";
   l.color = "#D55E00";

@@ -2,9 +2,11 @@
 // timed under the machine's per-axis limits -> sampled at the servo rate -> shaped per axis.
 // Writes toolpath.nc, setpoints.csv, summary.json and toolpath.svg (docs/planner.md).
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -17,6 +19,8 @@
 #include "quell/io/gcode.hpp"
 #include "quell/io/svg_path.hpp"
 #include "quell/io/svg_plot.hpp"
+#include "quell/planner/fixtures.hpp"
+#include "quell/planner/link_rapids.hpp"
 #include "quell/planner/timing.hpp"
 #include "quell/shaping/apply.hpp"
 #include "quell/shaping/design.hpp"
@@ -122,6 +126,100 @@ void sample_path_mm(const geometry::Path& p, std::vector<double>& x, std::vector
   }
 }
 
+// job.fixtures: [{"box_mm": {"min": [x, y], "max": [x, y]}, "name": ...},
+//                {"mesh": "file.stl", "unit": "mm", "at_mm": [x, y], "name": ...}]
+std::vector<planner::Fixture> read_fixtures(const Json& job, const std::filesystem::path& dir) {
+  std::vector<planner::Fixture> out;
+  if (!job.contains("fixtures")) return out;
+  const Json& list = job["fixtures"];
+  if (!list.is_array()) fail_input(kWhere, "job.fixtures must be an array of fixtures");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string at = "job.fixtures[" + std::to_string(i) + "]";
+    const Json& f = list[i];
+    check_keys(f, at, {"name", "box_mm", "mesh", "unit", "at_mm"});
+    if (f.contains("box_mm") == f.contains("mesh"))
+      fail_input(kWhere, at + " must have exactly one of box_mm, mesh");
+    if (f.contains("box_mm")) {
+      if (f.contains("unit") || f.contains("at_mm"))
+        fail_input(kWhere, at + ": unit and at_mm apply to meshes (a box is given in mm)");
+      const Json& b = f["box_mm"];
+      check_keys(b, at + ".box_mm", {"min", "max"});
+      if (!b.contains("min") || !b.contains("max"))
+        fail_input(kWhere, at + ".box_mm needs min and max ([x, y], mm)");
+      out.push_back(planner::box_fixture(text(f, at, "name", "box" + std::to_string(i + 1)),
+                                         point_mm(b["min"], at + ".box_mm.min"),
+                                         point_mm(b["max"], at + ".box_mm.max")));
+    } else {
+      const std::filesystem::path file = dir / text(f, at, "mesh", "");
+      planner::Fixture fx =
+          planner::load_fixture_mesh(file, planner::length_unit_m(text(f, at, "unit", "mm")));
+      if (f.contains("name")) fx.name = text(f, at, "name", "");
+      if (f.contains("at_mm")) {
+        const geometry::Point shift = point_mm(f["at_mm"], at + ".at_mm");
+        for (Eigen::Vector3d& v : std::get<planner::TriangleMesh>(fx.shape).vertices)
+          v.head<2>() += shift;
+      }
+      out.push_back(std::move(fx));
+    }
+  }
+  return out;
+}
+
+struct LinkSettings {
+  std::string mode;  // "rapid" or "planned"
+  double clearance_m = 5e-4;
+  planner::LinkOptions options;
+};
+
+// job.links: {"mode": "rapid" | "planned", "planner", "clearance_mm", "seed", "max_iterations",
+// "simplify_iterations"}; the mode defaults to "planned" with fixtures, "rapid" without.
+LinkSettings read_links(const Json& job, bool have_fixtures) {
+  LinkSettings out;
+  out.mode = have_fixtures ? "planned" : "rapid";
+  if (!job.contains("links")) return out;
+  const Json& l = job["links"];
+  check_keys(l, "job.links",
+             {"mode", "planner", "clearance_mm", "seed", "max_iterations", "simplify_iterations"});
+  out.mode = text(l, "job.links", "mode", out.mode);
+  if (out.mode != "rapid" && out.mode != "planned")
+    fail_input(kWhere, "job.links.mode = \"" + out.mode +
+                           "\" must be \"rapid\" (straight G0 moves) or \"planned\" (around "
+                           "the fixtures)");
+  if (!have_fixtures && l.size() > 1)
+    fail_input(kWhere,
+               "job.links: planner settings need job.fixtures (without fixtures every "
+               "rapid is a straight G0)");
+  out.options.planner = planner::parse_link_planner(text(l, "job.links", "planner", "rrtconnect"));
+  out.clearance_m = number_or(l, "job.links", "clearance_mm", 0.5) * kMm;
+  auto count = [&](const std::string& key, double fallback, double lo, double hi) {
+    const double v = number_or(l, "job.links", key, fallback);
+    if (!(v >= lo && v <= hi && v == std::floor(v)))
+      fail_input(kWhere, "job.links." + key + " = " + format_number(v) +
+                             " must be an integer in [" + format_number(lo) + ", " +
+                             format_number(hi) + "]");
+    return v;
+  };
+  out.options.seed = static_cast<std::uint32_t>(count("seed", 1, 1, 4294967295.0));
+  out.options.max_iterations = static_cast<std::size_t>(count("max_iterations", 20000, 1, 1e9));
+  out.options.simplify_iterations =
+      static_cast<std::size_t>(count("simplify_iterations", 200, 0, 1e9));
+  return out;
+}
+
+Json fixtures_report(const std::optional<planner::CollisionWorld>& world) {
+  Json out = Json::array();
+  if (!world) return out;
+  for (const planner::Fixture& f : world->fixtures()) {
+    const geometry::BoundingBox b = planner::footprint_bounds(f);
+    out.push_back(
+        {{"name", f.name},
+         {"kind", std::holds_alternative<planner::BoxFootprint>(f.shape) ? "box" : "mesh"},
+         {"footprint_min_m", {b.min.x(), b.min.y()}},
+         {"footprint_max_m", {b.max.x(), b.max.y()}}});
+  }
+  return out;
+}
+
 struct PlanArgs {
   std::string job;
   std::string out = "quell-plan";
@@ -139,25 +237,20 @@ int run_plan(const PlanArgs& a) {
   }
   check_keys(job, "job",
              {"schema", "shape", "operation", "tool", "feed_mm_min", "machine", "corners",
-              "servo_rate_hz", "shapers", "alignment", "start_mm", "fixtures", "links"});
+              "servo_rate_hz", "shapers", "alignment", "start_mm", "end_mm", "fixtures", "links"});
   if (text(job, "job", "schema", "quell.plan-job/1") != "quell.plan-job/1")
     fail_input(kWhere, "job.schema = " + job["schema"].dump() + " must be \"quell.plan-job/1\"");
-  // Part B (fixture meshes, collision-free links) is not on this branch: say so plainly.
-  if (job.contains("fixtures")) {
-    if (!job["fixtures"].is_array()) fail_input(kWhere, "job.fixtures must be an array");
-    if (!job["fixtures"].empty())
-      fail_input(kWhere,
-                 "job.fixtures: fixtures need the links planner (not built on this branch)");
-  }
-  if (job.contains("links")) {
-    check_keys(job["links"], "job.links", {"mode"});
-    const std::string mode = text(job["links"], "job.links", "mode", "rapid");
-    if (mode != "rapid")
-      fail_input(kWhere, "job.links.mode = \"" + mode +
-                             "\": planned links need the links planner (not built on this "
-                             "branch); use \"rapid\" (straight G0 moves)");
-  }
   const std::filesystem::path job_dir = std::filesystem::path(a.job).parent_path();
+  std::vector<planner::Fixture> fixtures = read_fixtures(job, job_dir);
+  const LinkSettings links = read_links(job, !fixtures.empty());
+  // The tool: required for cutting operations, and for the collision checks of fixtures.
+  std::optional<double> tool_radius;
+  if (job.contains("tool")) {
+    check_keys(job["tool"], "job.tool", {"diameter_mm"});
+    const double d_mm = number(job["tool"], "job.tool", "diameter_mm");
+    require_positive(kWhere, "job.tool.diameter_mm", d_mm, "mm");
+    tool_radius = 0.5 * d_mm * kMm;
+  }
 
   // --- the toolpath ---
   if (!job.contains("shape")) fail_input(kWhere, "job.shape is required");
@@ -171,10 +264,14 @@ int run_plan(const PlanArgs& a) {
   planner::Toolpath toolpath(start);
   Json op_report;
   if (shape.contains("gcode")) {
-    if (job.contains("operation") || job.contains("tool") || job.contains("feed_mm_min"))
+    if (job.contains("operation") || job.contains("feed_mm_min"))
       fail_input(kWhere,
-                 "job.operation, job.tool and job.feed_mm_min do not apply to a G-code "
-                 "shape (the program carries its own moves and feeds)");
+                 "job.operation and job.feed_mm_min do not apply to a G-code shape (the "
+                 "program carries its own moves and feeds)");
+    if (tool_radius && fixtures.empty())
+      fail_input(kWhere,
+                 "job.tool does not apply to a G-code shape without fixtures (the program "
+                 "carries the tool centre's path; the tool is only used to check fixtures)");
     const std::filesystem::path file = job_dir / text(shape, "job.shape", "gcode", "");
     io::GcodeReadOptions ro;
     ro.start = start;
@@ -199,10 +296,8 @@ int run_plan(const PlanArgs& a) {
       polygon = io::polygon_from_svg_path(text(shape, "job.shape", "svg_path_mm", ""), kMm,
                                           "job.shape.svg_path_mm");
     }
-    if (!job.contains("tool")) fail_input(kWhere, "job.tool is required");
-    check_keys(job["tool"], "job.tool", {"diameter_mm"});
-    const double radius = 0.5 * number(job["tool"], "job.tool", "diameter_mm") * kMm;
-    require_positive(kWhere, "job.tool.diameter_mm", 2 * radius / kMm, "mm");
+    if (!tool_radius) fail_input(kWhere, "job.tool is required");
+    const double radius = *tool_radius;
     const double feed = number(job, "job", "feed_mm_min") * kMm / 60.0;
     require_positive(kWhere, "job.feed_mm_min", feed * 60.0 / kMm, "mm/min");
     if (!job.contains("operation")) fail_input(kWhere, "job.operation is required");
@@ -273,6 +368,35 @@ int run_plan(const PlanArgs& a) {
     }
   }
   if (toolpath.moves().empty()) throw NoSolutionError{"the toolpath has no move"};
+  if (job.contains("end_mm")) {
+    const geometry::Point end = point_mm(job["end_mm"], "job.end_mm");
+    if ((end - toolpath.current()).norm() > 0.0) toolpath.rapid_to(end);
+  }
+
+  // --- fixtures and links ---
+  std::optional<planner::CollisionWorld> world;
+  Json links_report = {{"mode", links.mode}};
+  if (!fixtures.empty()) {
+    if (!tool_radius)
+      fail_input(kWhere,
+                 "job.tool is required with fixtures (its diameter is checked against them)");
+    world.emplace(std::move(fixtures), *tool_radius, links.clearance_m);
+    const planner::LinkedToolpath linked = value_or_fail(planner::link_rapids(
+        toolpath, *world, links.options,
+        links.mode == "planned" ? planner::BlockedRapids::kPlan : planner::BlockedRapids::kReject));
+    toolpath = linked.toolpath;
+    links_report["planner"] = std::string(planner::link_planner_name(links.options.planner));
+    links_report["seed"] = links.options.seed;
+    links_report["max_iterations"] = links.options.max_iterations;
+    links_report["clearance_m"] = links.clearance_m;
+    links_report["tool_radius_m"] = *tool_radius;
+    links_report["rapids_straight"] = linked.rapids_straight;
+    links_report["rapids_planned"] = linked.rapids_planned;
+    links_report["planner_iterations"] = linked.link_iterations;
+    links_report["check"] =
+        "cutting lines and every rapid line clear each fixture by tool radius + clearance (FCL "
+        "swept disc); cutting arcs as chords of sagitta <= clearance / 2";
+  }
 
   // --- timing ---
   if (!job.contains("machine")) fail_input(kWhere, "job.machine is required");
@@ -340,6 +464,15 @@ int run_plan(const PlanArgs& a) {
       sample_path_mm(b, s.x, s.y);
       series.push_back(std::move(s));
       first = false;
+    }
+  }
+  if (world) {
+    for (const planner::Fixture& f : world->fixtures()) {
+      io::Series fs = fixture_series(f);
+      for (double& v : fs.x) v /= kMm;
+      for (double& v : fs.y) v /= kMm;
+      fs.label = "fixture " + fs.label;
+      series.push_back(std::move(fs));
     }
   }
   {
@@ -410,6 +543,8 @@ int run_plan(const PlanArgs& a) {
         {"samples", command.size()},
         {"shaped_samples", shaped.size()},
         {"alignment", align}}},
+      {"fixtures", fixtures_report(world)},
+      {"links", links_report},
       {"axes", axes},
       {"limits_check",
        {{"method", "finite differences of the sampled unshaped command, tolerance 1e-6 relative"},

@@ -11,6 +11,8 @@
 #include <nlohmann/json.hpp>
 
 #include "quell/core/expected.hpp"
+#include "quell/io/svg_plot.hpp"
+#include "quell/planner/fixtures.hpp"
 
 namespace quell::cli {
 
@@ -55,6 +57,9 @@ std::vector<double> parse_fields(const char* where, const std::string& option,
                                  const std::string& text, std::size_t min_fields,
                                  std::size_t max_fields, const std::string& form,
                                  char separator = ':');
+
+/// A fixture's footprint outline as one plot series (cmd_link.cpp; used by quell plan too).
+io::Series fixture_series(const planner::Fixture& fixture);
 
 /// Registers each command's subcommands on `app`; each sets its own callback.
 void add_shaper_commands(CLI::App& app);

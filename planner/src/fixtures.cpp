@@ -70,4 +70,18 @@ geometry::BoundingBox footprint_bounds(const Fixture& fixture) {
   return box;
 }
 
+std::vector<std::vector<geometry::Point>> footprint_outlines(const Fixture& fixture) {
+  if (const auto* b = std::get_if<BoxFootprint>(&fixture.shape))
+    return {{b->min, geometry::Point(b->max.x(), b->min.y()), b->max,
+             geometry::Point(b->min.x(), b->max.y()), b->min}};
+  const auto& mesh = std::get<TriangleMesh>(fixture.shape);
+  std::vector<std::vector<geometry::Point>> out;
+  out.reserve(mesh.triangles.size());
+  for (const auto& t : mesh.triangles) {
+    std::vector<geometry::Point>& ring = out.emplace_back();
+    for (const int k : {0, 1, 2, 0}) ring.push_back(mesh.vertices[t[k]].head<2>());
+  }
+  return out;
+}
+
 }  // namespace quell::planner

@@ -19,7 +19,8 @@ quell_add_test(test_cli_identify SOURCES test_cli_identify.cpp
   LIBS nlohmann_json::nlohmann_json quell::identify quell::io quell_test_support)
 target_compile_definitions(test_cli_identify PRIVATE QUELL_BINARY="$<TARGET_FILE:quell>")
 add_dependencies(test_cli_identify quell)
-quell_add_test(test_cli_plan SOURCES test_cli_plan.cpp LIBS nlohmann_json::nlohmann_json quell_test_support)
+quell_add_test(test_cli_plan SOURCES test_cli_plan.cpp
+  LIBS nlohmann_json::nlohmann_json quell_test_support quell::io quell::planner)
 target_compile_definitions(test_cli_plan PRIVATE QUELL_BINARY="$<TARGET_FILE:quell>"
                                                  QUELL_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples/plan")
 add_dependencies(test_cli_plan quell)

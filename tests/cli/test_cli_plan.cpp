@@ -12,7 +12,10 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "quell/io/gcode.hpp"
+#include "quell/planner/fixtures.hpp"
 #include "quell_test/cli.hpp"
+#include "quell_test/footprint.hpp"
 
 #ifndef QUELL_EXAMPLES_DIR
 #error "QUELL_EXAMPLES_DIR must name examples/plan"
@@ -21,7 +24,6 @@
 using ::testing::HasSubstr;
 using json = nlohmann::json;
 using quell_test::CliRun;
-using quell_test::quell;
 using quell_test::slurp;
 using quell_test::temp_dir;
 
@@ -72,10 +74,12 @@ json base_job() {
 }  // namespace
 
 TEST(CliPlan, ExampleJobsRunEndToEnd) {
-  for (const std::string name : {"pocket_island.json", "raster_scan.json", "gcode_file.json"}) {
+  for (const std::string name :
+       {"pocket_island.json", "pocket_island_clamps.json", "raster_scan.json", "gcode_file.json"}) {
     SCOPED_TRACE(name);
     const auto out = temp_dir() / ("plan-" + name);
-    const CliRun r = quell("plan " + example(name) + " --out '" + out.string() + "' --json");
+    const CliRun r =
+        quell_test::quell("plan " + example(name) + " --out '" + out.string() + "' --json");
     ASSERT_EQ(r.code, 0) << r.err;
     const json d = json::parse(r.out);
     EXPECT_EQ(d["schema"], "quell.plan/1");
@@ -101,15 +105,17 @@ TEST(CliPlan, ExampleJobsRunEndToEnd) {
       }
       // CSV numbers round-trip exactly; 1e-6 relative covers the differencing's rounding.
       EXPECT_LE(pv, vmax * (1 + 1e-6)) << "axis " << axis;
-      if (accel_bounded) EXPECT_LE(pa, amax * (1 + 1e-6)) << "axis " << axis;
+      if (accel_bounded) {
+        EXPECT_LE(pa, amax * (1 + 1e-6)) << "axis " << axis;
+      }
     }
   }
 }
 
 TEST(CliPlan, WrittenGcodePlansToTheSameToolpath) {
   const auto out = temp_dir() / "plan-pocket-rt";
-  const CliRun r =
-      quell("plan " + example("pocket_island.json") + " --out '" + out.string() + "' --json");
+  const CliRun r = quell_test::quell("plan " + example("pocket_island.json") + " --out '" +
+                                     out.string() + "' --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const json first = json::parse(r.out);
   json job = json::parse(slurp(std::string(QUELL_EXAMPLES_DIR) + "/pocket_island.json"));
@@ -118,8 +124,8 @@ TEST(CliPlan, WrittenGcodePlansToTheSameToolpath) {
   job.erase("feed_mm_min");
   job.erase("start_mm");  // the program starts at the origin and moves to the start itself
   job["shape"] = {{"gcode", (out / "toolpath.nc").string()}};
-  const CliRun again = quell("plan '" + write_job("rt.json", job) + "' --out '" +
-                             (temp_dir() / "plan-pocket-rt2").string() + "' --json");
+  const CliRun again = quell_test::quell("plan '" + write_job("rt.json", job) + "' --out '" +
+                                         (temp_dir() / "plan-pocket-rt2").string() + "' --json");
   ASSERT_EQ(again.code, 0) << again.err;
   const json second = json::parse(again.out);
   // The start G0 from the origin becomes one more rapid; the cutting moves are identical.
@@ -129,23 +135,133 @@ TEST(CliPlan, WrittenGcodePlansToTheSameToolpath) {
   EXPECT_EQ(second["toolpath"]["moves"].get<int>(), first["toolpath"]["moves"].get<int>() + 1);
 }
 
-TEST(CliPlan, FixturesAndPlannedLinksNeedPartB) {
-  json job = base_job();
-  job["fixtures"] = json::array({{{"mesh", "clamp.stl"}}});
-  CliRun r = quell("plan '" + write_job("fix.json", job) + "'");
+TEST(CliPlan, ClampsArePlannedAroundAndTheWrittenProgramClearsThem) {
+  // The pocket with an island and two clamps: the machine starts behind the left clamp and ends
+  // behind the right one, so both end rapids need links. The written G-code is read back and
+  // every move checked against the fixtures by an exact footprint distance (no FCL).
+  const auto out = temp_dir() / "plan-clamps";
+  const CliRun r = quell_test::quell("plan " + example("pocket_island_clamps.json") + " --out '" +
+                                     out.string() + "' --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json d = json::parse(r.out);
+  ASSERT_EQ(d["fixtures"].size(), 2u);
+  EXPECT_EQ(d["fixtures"][0]["name"], "left clamp");
+  EXPECT_EQ(d["fixtures"][1]["kind"], "mesh");
+  EXPECT_EQ(d["links"]["mode"], "planned");
+  EXPECT_EQ(d["links"]["rapids_planned"].get<int>(), 2);
+  EXPECT_GT(d["links"]["rapids_straight"].get<int>(), 10);
+  EXPECT_THAT(slurp(out / "toolpath.svg"), HasSubstr("fixture left clamp"));
+
+  const double tool = d["links"]["tool_radius_m"].get<double>();
+  const double clearance = d["links"]["clearance_m"].get<double>();
+  std::vector<quell::planner::Fixture> fixtures = {quell::planner::box_fixture(
+      "left clamp", quell::geometry::Point(-0.032, 0.022), quell::geometry::Point(-0.004, 0.058))};
+  fixtures.push_back(quell::planner::load_fixture_mesh(
+      std::string(QUELL_EXAMPLES_DIR) + "/../fixtures/hex-clamp.stl", 1e-3));
+  for (auto& v : std::get<quell::planner::TriangleMesh>(fixtures[1].shape).vertices) v.y() -= 0.06;
+  quell::io::GcodeReadOptions ro;
+  ro.start = quell::geometry::Point(-0.05, 0.04);
+  const quell::planner::Toolpath written = quell::io::read_gcode(out / "toolpath.nc", ro);
+  double rapid_min = INFINITY, cut_min = INFINITY;
+  std::size_t rapid_lines = 0;
+  const quell::planner::ToolpathMove* first_cut = nullptr;
+  const quell::planner::ToolpathMove* last_cut = nullptr;
+  for (const auto& m : written.moves()) {
+    const bool rapid = m.kind == quell::planner::MoveKind::kRapid;
+    rapid_lines += rapid ? 1 : 0;
+    if (!rapid) {
+      if (!first_cut) first_cut = &m;
+      last_cut = &m;
+    }
+    for (const auto& f : fixtures) {
+      if (rapid) {
+        rapid_min = std::min(rapid_min,
+                             quell_test::footprint_distance(m.segment.start(), m.segment.end(), f));
+      } else {
+        // Cuts: every 0.1 mm along lines and arcs.
+        const int n = 1 + static_cast<int>(m.segment.length_m() / 1e-4);
+        for (int k = 0; k <= n; ++k) {
+          const auto p =
+              m.segment.point_at(std::min(m.segment.length_m(), m.segment.length_m() * k / n));
+          cut_min = std::min(cut_min, quell_test::footprint_distance(p, p, f));
+        }
+      }
+    }
+  }
+  // 6 decimals in mm in the file: 1 nm of rounding; FCL decides touching to 1 um.
+  EXPECT_GE(rapid_min, tool + clearance - 1e-6);
+  EXPECT_GE(cut_min, tool);
+  // The two links are polylines of more than one line each.
+  EXPECT_GE(rapid_lines, d["links"]["rapids_straight"].get<std::size_t>() + 4);
+  // The straight lines from the start to the first cut and from the last cut to the end would
+  // have hit the clamps (so the links were needed).
+  ASSERT_TRUE(first_cut && last_cut);
+  EXPECT_LT(quell_test::footprint_distance(ro.start, first_cut->segment.start(), fixtures[0]),
+            tool);
+  EXPECT_LT(quell_test::footprint_distance(last_cut->segment.end(),
+                                           quell::geometry::Point(0.195, 0.04), fixtures[1]),
+            tool);
+}
+
+TEST(CliPlan, FixturesWithStraightRapidsOrCutsThroughThemAreRefused) {
+  json job = base_job();  // contour around [0, 40] x [0, 30] mm, tool 6 mm
+  job["start_mm"] = {-30, 15};
+  job["fixtures"] =
+      json::array({{{"name", "stop block"}, {"box_mm", {{"min", {-20, 5}}, {"max", {-8, 25}}}}}});
+  job["links"] = {{"mode", "rapid"}};
+  CliRun r = quell_test::quell("plan '" + write_job("straight.json", job) + "' --out '" +
+                               (temp_dir() / "plan-straight").string() + "'");
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("touches fixture 'stop block'"));
+  job["links"] = {{"mode", "planned"}, {"seed", 3}};
+  r = quell_test::quell("plan '" + write_job("planned.json", job) + "' --out '" +
+                        (temp_dir() / "plan-planned").string() + "' --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(json::parse(r.out)["links"]["rapids_planned"].get<int>(), 1);
+
+  // A clamp on the contour itself: the cut touches it (bad input, exit 2).
+  job["fixtures"][0]["box_mm"] = {{"min", {38, 10}}, {"max", {50, 20}}};
+  r = quell_test::quell("plan '" + write_job("cut.json", job) + "'");
   EXPECT_EQ(r.code, 2);
-  EXPECT_THAT(r.err, HasSubstr("fixtures need the links planner (not built on this branch)"));
+  EXPECT_THAT(r.err, HasSubstr("cutting move"));
+  EXPECT_THAT(r.err, HasSubstr("touches fixture 'stop block'"));
+}
+
+TEST(CliPlan, BadFixturesAndLinksExitTwoNamingTheKey) {
+  json job = base_job();
+  job["fixtures"] =
+      json::array({{{"mesh", "clamp.stl"}, {"box_mm", {{"min", {0, 0}}, {"max", {1, 1}}}}}});
+  CliRun r = quell_test::quell("plan '" + write_job("both.json", job) + "'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("job.fixtures[0] must have exactly one of box_mm, mesh"));
+
+  job["fixtures"] = json::array({{{"mesh", "no-such-clamp.stl"}}});
+  r = quell_test::quell("plan '" + write_job("missing.json", job) + "'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("no-such-clamp.stl"));
+
+  job["fixtures"] = json::array({{{"box_mm", {{"min", {5, 5}}, {"max", {1, 9}}}}}});
+  r = quell_test::quell("plan '" + write_job("inverted.json", job) + "'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("box1"));
+
   job = base_job();
   job["links"] = {{"mode", "ompl"}};
-  r = quell("plan '" + write_job("links.json", job) + "'");
+  r = quell_test::quell("plan '" + write_job("mode.json", job) + "'");
   EXPECT_EQ(r.code, 2);
-  EXPECT_THAT(r.err, HasSubstr("need the links planner (not built on this branch)"));
+  EXPECT_THAT(r.err, HasSubstr("job.links.mode = \"ompl\" must be \"rapid\""));
+
+  job["links"] = {{"mode", "planned"}, {"seed", 0}};
+  job["fixtures"] = json::array({{{"box_mm", {{"min", {60, 60}}, {"max", {70, 70}}}}}});
+  r = quell_test::quell("plan '" + write_job("seed.json", job) + "'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("job.links.seed = 0 must be an integer in [1, 4294967295]"));
 }
 
 TEST(CliPlan, BadInputExitsTwoWithTheObjectAndLine) {
   json job = base_job();
   job["shape"]["polygon_mm"]["outer"] = json::parse("[[0,0],[10,10],[10,0],[0,10]]");
-  CliRun r = quell("plan '" + write_job("bowtie.json", job) + "'");
+  CliRun r = quell_test::quell("plan '" + write_job("bowtie.json", job) + "'");
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.err, HasSubstr("job.shape.polygon_mm: outer ring is self-intersecting"));
 
@@ -155,19 +271,19 @@ TEST(CliPlan, BadInputExitsTwoWithTheObjectAndLine) {
   job.erase("tool");
   job.erase("feed_mm_min");
   job["shape"] = {{"gcode", (temp_dir() / "bad.nc").string()}};
-  r = quell("plan '" + write_job("badnc.json", job) + "'");
+  r = quell_test::quell("plan '" + write_job("badnc.json", job) + "'");
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.err, HasSubstr("bad.nc:3: unsupported word 'M3'"));
 
   job = base_job();
   job["tool"]["radius_mm"] = 3;
-  r = quell("plan '" + write_job("key.json", job) + "'");
+  r = quell_test::quell("plan '" + write_job("key.json", job) + "'");
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.err, HasSubstr("job.tool: unknown key 'radius_mm' (known: diameter_mm)"));
 
   job = base_job();
   job["machine"]["x"]["a_max_m_s2"] = -1;
-  r = quell("plan '" + write_job("neg.json", job) + "'");
+  r = quell_test::quell("plan '" + write_job("neg.json", job) + "'");
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.err, HasSubstr("a_max_m_s2 = -1 m/s^2 must be finite and > 0"));
 }
@@ -176,8 +292,8 @@ TEST(CliPlan, ToolThatDoesNotFitIsNoSolution) {
   json job = base_job();
   job["operation"] = {{"type", "pocket"}, {"stepover_mm", 5}};
   job["tool"]["diameter_mm"] = 40;
-  const CliRun r = quell("plan '" + write_job("big.json", job) + "' --out '" +
-                         (temp_dir() / "plan-big").string() + "'");
+  const CliRun r = quell_test::quell("plan '" + write_job("big.json", job) + "' --out '" +
+                                     (temp_dir() / "plan-big").string() + "'");
   EXPECT_EQ(r.code, 1);
   EXPECT_THAT(r.err, HasSubstr("does not fit"));
 }

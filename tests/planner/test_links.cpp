@@ -24,6 +24,7 @@ using quell::planner::LinkOptions;
 using quell::planner::LinkPlanner;
 using quell::planner::TriangleMesh;
 using quell_test::footprint_distance;
+using quell_test::oracle_distance;
 using quell_test::uniform;
 using ::testing::HasSubstr;
 
@@ -62,13 +63,6 @@ std::vector<Fixture> random_fixtures(std::mt19937& rng, int n) {
     }
   }
   return out;
-}
-
-// Smallest exact distance from the segment to any fixture footprint, m.
-double oracle_distance(const std::vector<Fixture>& fixtures, const Point& a, const Point& b) {
-  double d = INFINITY;
-  for (const Fixture& f : fixtures) d = std::min(d, footprint_distance(a, b, f));
-  return d;
 }
 
 // A point whose exact distance to every fixture exceeds `margin`.

@@ -69,4 +69,8 @@ Fixture load_fixture_mesh(const std::filesystem::path& path, double unit_m);
 /// Precondition: the fixture is valid (validate_fixture).
 geometry::BoundingBox footprint_bounds(const Fixture& fixture);
 
+/// The footprint's outline for drawing, m: a box's closed rectangle (5 points); for a mesh, every
+/// projected triangle as a closed polyline (4 points). Precondition: the fixture is valid.
+std::vector<std::vector<geometry::Point>> footprint_outlines(const Fixture& fixture);
+
 }  // namespace quell::planner

@@ -11,6 +11,7 @@
 #include <array>
 #include <limits>
 #include <variant>
+#include <vector>
 
 #include "quell/geometry/segment.hpp"
 #include "quell/planner/fixtures.hpp"
@@ -78,6 +79,14 @@ inline double footprint_distance(const Point& a, const Point& b, const quell::pl
     if (best == 0.0) break;
   }
   return best;
+}
+
+// Smallest footprint_distance from the segment [a, b] to any of the fixtures, m.
+inline double oracle_distance(const std::vector<quell::planner::Fixture>& fixtures, const Point& a,
+                              const Point& b) {
+  double d = std::numeric_limits<double>::infinity();
+  for (const auto& f : fixtures) d = std::min(d, footprint_distance(a, b, f));
+  return d;
 }
 
 }  // namespace quell_test
