@@ -8,6 +8,8 @@ packages=(
   libeigen3-dev libompl-dev libfcl-dev libassimp-dev libcgal-dev libnlopt-cxx-dev
   libcli11-dev nlohmann-json3-dev libexpected-dev libgtest-dev libgmock-dev libbenchmark-dev
   libtbb-dev clang-format
+  # Clipper 6.4: the polyline inner rings of pocket toolpaths (geometry/src/clipper_offset.cpp).
+  libpolyclipping-dev
   # Browser test of the HTML study report (tests/cli/test_cli_study.cpp): headless Chromium.
   chromium
   # OMPL's CMake config names these Boost libraries by path without depending on their -dev packages.

@@ -45,27 +45,83 @@ PathIndex::PathIndex(Path path, double segments_per_cell) : path_(std::move(path
   cell_start_ = count;
   items_.resize(cell_start_.back());
   std::vector<std::size_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-  for (std::size_t k = 0; k < path_.segments().size(); ++k)
-    for_cells(path_.segments()[k], [&](std::size_t c) { items_[fill[c]++] = k; });
+  for (std::size_t k = 0; k < path_.segments().size(); ++k) {
+    const BoundingBox& b = path_.segments()[k].bounding_box();
+    const Item item{b.min.x(), b.min.y(), b.max.x(), b.max.y(), k};
+    for_cells(path_.segments()[k], [&](std::size_t c) { items_[fill[c]++] = item; });
+  }
 }
 
+namespace {
+// A candidate (box or cell) is skipped only if its lower bound exceeds the best distance by
+// this relative margin, far above the rounding of the distances compared, so a segment whose
+// computed distance ties the best is always evaluated (ties go to the smallest index).
+constexpr double kPruneMargin = 1e-9;
+
+// Squared distance from p to the box [x0, x1] x [y0, y1], m^2.
+double box_distance2(const Point& p, double x0, double y0, double x1, double y1) {
+  const double dx = std::max({x0 - p.x(), 0.0, p.x() - x1});
+  const double dy = std::max({y0 - p.y(), 0.0, p.y() - y1});
+  return dx * dx + dy * dy;
+}
+}  // namespace
+
 PathProjection PathIndex::closest(const Point& p) const {
+  PathProjection none;
+  none.distance_m = std::numeric_limits<double>::infinity();
+  none.segment = std::numeric_limits<std::size_t>::max();
+  return search(p, none);
+}
+
+PathProjection PathIndex::closest(const Point& p, std::size_t hint_segment) const {
   const auto& segs = path_.segments();
   PathProjection best;
   best.distance_m = std::numeric_limits<double>::infinity();
   best.segment = std::numeric_limits<std::size_t>::max();
+  if (hint_segment < segs.size()) {
+    const std::size_t lo = hint_segment == 0 ? 0 : hint_segment - 1;
+    const std::size_t hi = std::min(segs.size() - 1, hint_segment + 1);
+    for (std::size_t s = lo; s <= hi; ++s) {
+      const SegmentProjection sp = segs[s].closest(p);
+      if (sp.distance_m < best.distance_m)
+        best = {s, path_.segment_start_s_m(s) + sp.s_m, sp.point, sp.distance_m};
+    }
+  }
+  return search(p, best);
+}
+
+PathProjection PathIndex::search(const Point& p, PathProjection best) const {
+  const auto& segs = path_.segments();
+  // Squared pruning radius: candidates beyond it cannot tie or beat the best.
+  double prune2 = best.distance_m * best.distance_m * (1.0 + kPruneMargin);
   const double fx = (p.x() - origin_.x()) / cell_m_;
   const double fy = (p.y() - origin_.y()) / cell_m_;
   const auto ci = static_cast<std::ptrdiff_t>(clamp_cell(fx, nx_));
   const auto cj = static_cast<std::ptrdiff_t>(clamp_cell(fy, ny_));
   const auto nx = static_cast<std::ptrdiff_t>(nx_), ny = static_cast<std::ptrdiff_t>(ny_);
   auto visit = [&](std::ptrdiff_t i, std::ptrdiff_t j) {
+    // The cell's square (the border cells extend to infinity: the grid covers the path's box,
+    // and a point outside it belongs to the nearest border cell).
+    const double x0 = i == 0 ? -std::numeric_limits<double>::infinity()
+                             : origin_.x() + static_cast<double>(i) * cell_m_;
+    const double x1 = i == nx - 1 ? std::numeric_limits<double>::infinity()
+                                  : origin_.x() + static_cast<double>(i + 1) * cell_m_;
+    const double y0 = j == 0 ? -std::numeric_limits<double>::infinity()
+                             : origin_.y() + static_cast<double>(j) * cell_m_;
+    const double y1 = j == ny - 1 ? std::numeric_limits<double>::infinity()
+                                  : origin_.y() + static_cast<double>(j + 1) * cell_m_;
+    if (box_distance2(p, x0, y0, x1, y1) > prune2) return;
     const std::size_t c = static_cast<std::size_t>(j * nx + i);
     for (std::size_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
-      const std::size_t s = items_[k];
+      const Item& it = items_[k];
+      if (box_distance2(p, it.x0, it.y0, it.x1, it.y1) > prune2) continue;
+      const std::size_t s = it.segment;
       const SegmentProjection sp = segs[s].closest(p);
-      if (sp.distance_m < best.distance_m || (sp.distance_m == best.distance_m && s < best.segment))
+      if (sp.distance_m < best.distance_m ||
+          (sp.distance_m == best.distance_m && s < best.segment)) {
         best = {s, path_.segment_start_s_m(s) + sp.s_m, sp.point, sp.distance_m};
+        prune2 = best.distance_m * best.distance_m * (1.0 + kPruneMargin);
+      }
     }
   };
   for (std::ptrdiff_t r = 0;; ++r) {
@@ -86,7 +142,7 @@ PathProjection PathIndex::closest(const Point& p) const {
     if (i1 < nx - 1) bound = std::min(bound, static_cast<double>(i1 + 1) - fx);
     if (j0 > 0) bound = std::min(bound, fy - static_cast<double>(j0));
     if (j1 < ny - 1) bound = std::min(bound, static_cast<double>(j1 + 1) - fy);
-    if (best.distance_m < bound * cell_m_) break;
+    if (best.distance_m * (1.0 + kPruneMargin) < bound * cell_m_) break;
   }
   return best;
 }

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "checks.hpp"
+#include "clipper_offset.hpp"
 
 namespace quell::geometry {
 
@@ -203,10 +204,16 @@ std::vector<std::vector<OffsetLoop>> pocket_toolpath(const Polygon& polygon,
                    " m must be <= 2 tool_radius_m = " + format_number(2.0 * options.tool_radius_m) +
                    " m (wider steps leave material between rings)");
   require_count_at_least(kWhere, "max_rings", options.max_rings, 1);
+  if (options.rings != PocketRings::kAllArcs)
+    detail::require_chord_tolerance(kWhere, "options.chord_tolerance_m", options.chord_tolerance_m);
   std::vector<std::vector<OffsetLoop>> rings;
   for (std::size_t k = 0; k < options.max_rings; ++k) {
     const double d = options.tool_radius_m + static_cast<double>(k) * options.stepover_m;
-    std::vector<OffsetLoop> ring = offset_polygon(polygon, -d, options.offset);
+    const bool arcs = options.rings == PocketRings::kAllArcs ||
+                      (k == 0 && options.rings == PocketRings::kArcFinishPolylineInner);
+    std::vector<OffsetLoop> ring =
+        arcs ? offset_polygon(polygon, -d, options.offset)
+             : detail::clipper_offset_polygon(polygon, -d, options.chord_tolerance_m);
     if (ring.empty()) break;
     rings.push_back(std::move(ring));
   }

@@ -65,6 +65,38 @@ TEST(PathIndex, SeededQueriesEqualBruteForce) {
   }
 }
 
+// The hinted query gives the same answer as Path::closest for any hint: samples in path
+// order hinted with the previous answer (the contour-error use), random hints, and hints past
+// the end (ignored). Closed loops of arcs (circles) make exact ties likely.
+TEST(PathIndex, HintedQueriesEqualBruteForce) {
+  constexpr std::uint32_t kSeed = 880077;
+  for (int c = 0; c < 20; ++c) {
+    SCOPED_TRACE(quell_test::trace("hinted path index", kSeed, c));
+    std::mt19937 rng(kSeed + static_cast<std::uint32_t>(c));
+    const Path path = c % 5 == 4
+                          ? circle(uniform(rng, 0.01, 0.1), uniform(rng, -kPi, kPi))
+                          : random_walk(rng, std::uniform_int_distribution<int>(1, 3000)(rng));
+    const PathIndex index(path, uniform(rng, 0.5, 8.0));
+    const std::size_t n = path.segments().size();
+    std::size_t hint = 0;
+    for (int q = 0; q < 400; ++q) {
+      const double s = path.length_m() * q / 400.0;
+      const Point p =
+          path.point_at(s) + Point(uniform(rng, -0.01, 0.01), uniform(rng, -0.01, 0.01));
+      const PathProjection want = path.closest(p);
+      const std::size_t random_hint = std::uniform_int_distribution<std::size_t>(0, n + 2)(rng);
+      for (const std::size_t h : {hint, random_hint}) {
+        const PathProjection got = index.closest(p, h);
+        ASSERT_EQ(got.segment, want.segment) << "hint " << h;
+        ASSERT_EQ(got.s_m, want.s_m);
+        ASSERT_EQ(got.distance_m, want.distance_m);
+        ASSERT_EQ(got.point, want.point);
+      }
+      hint = want.segment;
+    }
+  }
+}
+
 TEST(PathIndex, SingleSegmentAndDegenerateBoxes) {
   const Path line = PathBuilder({0, 0}).line_to({1, 0}).build();  // zero-height box
   const PathIndex index(line);

@@ -6,8 +6,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "quell/core/units.hpp"
@@ -118,26 +120,160 @@ TEST(Offset, GrownSquareHasArcCornersOfTheToolRadius) {
   EXPECT_LT(worst_distance_error(p, loops, r, 1e-4), 1e-6);
 }
 
+// Smallest and largest (distance to the boundary - expected) over samples every `step` m along
+// the loops and at every segment's end and middle (a chord's middle is its farthest point from
+// the arc it replaces).
+struct ErrorRange {
+  double lo = 0.0, hi = 0.0;
+};
+ErrorRange distance_error_range(const Polygon& poly, const std::vector<OffsetLoop>& loops,
+                                double expected_m, double step_m) {
+  ErrorRange e{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+  auto add = [&](const Point& q) {
+    const double d = poly.boundary_distance_m(q) - expected_m;
+    e.lo = std::min(e.lo, d);
+    e.hi = std::max(e.hi, d);
+  };
+  for (const OffsetLoop& loop : loops) {
+    const double len = loop.path.length_m();
+    const auto n = static_cast<std::size_t>(std::ceil(len / step_m)) + 1;
+    for (std::size_t k = 0; k < n; ++k)
+      add(loop.path.point_at(std::min(len, static_cast<double>(k) * step_m)));
+    for (const Segment& s : loop.path.segments()) {
+      add(s.start());
+      add(s.point_at(0.5 * s.length_m()));
+    }
+  }
+  return e;
+}
+
+bool has_arc(const std::vector<OffsetLoop>& loops) {
+  for (const OffsetLoop& l : loops)
+    for (const Segment& s : l.path.segments())
+      if (s.is_arc()) return true;
+  return false;
+}
+
 // An L-shaped pocket with a square island: every ring point lies at its ring's distance from
-// the walls and the island (the concave corner and the island become arcs).
+// the walls and the island (the concave corner and the island become arcs). Arc rings (CGAL)
+// within 1 um either side (its approximation bound is 0.1 um); polyline rings (Clipper) at
+// most chord_tolerance_m nearer to the walls (chords cut inside the round corners) and at most
+// Clipper's 4 nm rounding farther.
 TEST(Offset, PocketRingsKeepTheirDistanceFromWallsAndIsland) {
   const Ring l_shape{{0, 0}, {0.1, 0}, {0.1, 0.04}, {0.04, 0.04}, {0.04, 0.1}, {0, 0.1}};
   const Polygon p = Polygon::make(l_shape, {square_ring(0.012, 0.012, 0.012, false)});
-  PocketOptions opt;
-  opt.tool_radius_m = 0.002;
-  opt.stepover_m = 0.0015;
-  const auto rings = pocket_toolpath(p, opt);
-  ASSERT_GE(rings.size(), 3u);
-  for (std::size_t k = 0; k < rings.size(); ++k) {
-    SCOPED_TRACE("ring " + std::to_string(k));
-    EXPECT_LT(worst_distance_error(p, rings[k], 0.002 + static_cast<double>(k) * 0.0015, 5e-5),
-              1e-6);
+  for (const PocketRings method :
+       {PocketRings::kArcFinishPolylineInner, PocketRings::kAllArcs, PocketRings::kAllPolylines}) {
+    for (const double chord_tol : {1e-6, 1e-5}) {
+      SCOPED_TRACE("method " + std::to_string(static_cast<int>(method)) + " chord tolerance " +
+                   std::to_string(chord_tol));
+      PocketOptions opt;
+      opt.tool_radius_m = 0.002;
+      opt.stepover_m = 0.0015;
+      opt.rings = method;
+      opt.chord_tolerance_m = chord_tol;
+      const auto rings = pocket_toolpath(p, opt);
+      ASSERT_GE(rings.size(), 3u);
+      double worst_chord = 0.0;
+      for (std::size_t k = 0; k < rings.size(); ++k) {
+        SCOPED_TRACE("ring " + std::to_string(k));
+        const bool arcs = method == PocketRings::kAllArcs ||
+                          (k == 0 && method == PocketRings::kArcFinishPolylineInner);
+        // Arc rings have round corners while they pass a concave corner or the island (the
+        // innermost ones, past both, are straight).
+        if (arcs && k == 0) {
+          EXPECT_TRUE(has_arc(rings[k]));
+        }
+        if (!arcs) {
+          EXPECT_FALSE(has_arc(rings[k]));
+        }
+        const ErrorRange e =
+            distance_error_range(p, rings[k], 0.002 + static_cast<double>(k) * 0.0015, 5e-5);
+        if (arcs) {
+          EXPECT_GT(e.lo, -1e-6);
+          EXPECT_LT(e.hi, 1e-6);
+        } else {
+          EXPECT_GE(e.lo, -chord_tol);
+          EXPECT_LE(e.hi, 4e-9);
+          worst_chord = std::min(worst_chord, e.lo);
+        }
+      }
+      // The bound is not loose: the worst chord uses at least a fifth of it.
+      if (method != PocketRings::kAllArcs) {
+        EXPECT_LT(worst_chord, -0.2 * chord_tol);
+      }
+      // Ring 0 runs along the walls (one outer loop) and around the island (one hole loop).
+      ASSERT_EQ(rings[0].size(), 2u);
+      EXPECT_EQ(std::count_if(rings[0].begin(), rings[0].end(), [](auto& l) { return l.is_hole; }),
+                1);
+      // The pocket is used up: the next ring would be empty.
+      EXPECT_TRUE(offset_polygon(p, -(0.002 + static_cast<double>(rings.size()) * 0.0015)).empty());
+    }
   }
-  // Ring 0 runs along the walls (one outer loop) and around the island (one hole loop).
-  ASSERT_EQ(rings[0].size(), 2u);
-  EXPECT_EQ(std::count_if(rings[0].begin(), rings[0].end(), [](auto& l) { return l.is_hole; }), 1);
-  // The pocket is used up: the next ring would be empty.
-  EXPECT_TRUE(offset_polygon(p, -(0.002 + static_cast<double>(rings.size()) * 0.0015)).empty());
+}
+
+// Cross-check of the two offset implementations: Clipper's polyline rings have the same loops
+// as CGAL's arc rings (same count, same holes, lengths within 0.1 mm) on seeded random star
+// polygons, with and without an island, at distances that split some of them into several
+// loops. Length: a chord is shorter than its arc by far less than 1 um, but chords lie up to
+// chord_tolerance_m outside the true region, and where two round corners cross at a sharp
+// angle a (a near pinch) the crossing moves by up to chord_tolerance_m / sin(a / 2) along it
+// (10 um seen at a = 0.12 rad).
+TEST(Offset, PolylineRingsHaveTheLoopsOfTheArcRings) {
+  constexpr std::uint32_t kSeed = 20261215;
+  int split = 0, with_hole_loops = 0;
+  for (int c = 0; c < 16; ++c) {
+    SCOPED_TRACE(quell_test::trace("polyline vs arc rings", kSeed, c));
+    std::mt19937 rng(kSeed + static_cast<std::uint32_t>(c));
+    const Point centre(0.05, 0.02);
+    const Ring outer = random_star(rng, centre, 0.02, 0.05, 8 + c);
+    std::vector<Ring> holes;
+    if (c % 2 == 1) {
+      // A jittered heptagon (clockwise), simple by construction.
+      Ring island;
+      for (int i = 7; i-- > 0;) {
+        const double a = kTwoPi * (i + quell_test::uniform(rng, 0.0, 0.6)) / 7.0;
+        island.emplace_back(centre + quell_test::uniform(rng, 0.004, 0.01) *
+                                         Point(std::cos(a), std::sin(a)));
+      }
+      holes.push_back(island);
+    }
+    const Polygon p = Polygon::make(outer, holes);
+    PocketOptions opt;
+    opt.tool_radius_m = quell_test::uniform(rng, 0.001, 0.003);
+    opt.stepover_m = quell_test::uniform(rng, 0.001, 2 * opt.tool_radius_m);
+    opt.rings = PocketRings::kAllArcs;
+    const auto arc_rings = pocket_toolpath(p, opt);
+    opt.rings = PocketRings::kAllPolylines;
+    const auto poly_rings = pocket_toolpath(p, opt);
+    ASSERT_EQ(poly_rings.size(), arc_rings.size());
+    for (std::size_t k = 0; k < arc_rings.size(); ++k) {
+      SCOPED_TRACE("ring " + std::to_string(k));
+      auto summary = [](const std::vector<OffsetLoop>& loops) {
+        std::vector<std::pair<bool, double>> v;
+        for (const OffsetLoop& l : loops) v.emplace_back(l.is_hole, l.path.length_m());
+        std::sort(v.begin(), v.end());
+        return v;
+      };
+      const auto a = summary(arc_rings[k]), b = summary(poly_rings[k]);
+      ASSERT_EQ(a.size(), b.size());
+      for (std::size_t i = 0; i < a.size(); ++i) {
+        EXPECT_EQ(a[i].first, b[i].first);
+        EXPECT_NEAR(a[i].second, b[i].second, 1e-4);
+      }
+      split += arc_rings[k].size() - std::count_if(arc_rings[k].begin(), arc_rings[k].end(),
+                                                   [](auto& l) { return l.is_hole; }) >
+               1;
+      with_hole_loops += a.front().first || a.back().first;
+      const ErrorRange e = distance_error_range(
+          p, poly_rings[k], opt.tool_radius_m + static_cast<double>(k) * opt.stepover_m, 2e-4);
+      EXPECT_GE(e.lo, -opt.chord_tolerance_m);
+      EXPECT_LE(e.hi, 4e-9);
+    }
+  }
+  // The cases bite: some rings split into several regions, some go around the island.
+  EXPECT_GT(split, 0);
+  EXPECT_GT(with_hole_loops, 0);
 }
 
 TEST(Offset, SeededStarPolygonsBothSides) {
@@ -165,6 +301,13 @@ TEST(Offset, RejectsBadOptions) {
   EXPECT_EQ(message_of([&] { (void)pocket_toolpath(p, opt); }),
             "geometry::pocket_toolpath: stepover_m = 0.03 m must be <= 2 tool_radius_m = 0.02 m "
             "(wider steps leave material between rings)");
+  opt.stepover_m = 0.01;
+  opt.chord_tolerance_m = 1e-8;
+  EXPECT_EQ(message_of([&] { (void)pocket_toolpath(p, opt); }),
+            "geometry::pocket_toolpath: options.chord_tolerance_m = 1e-08 m must be >= 4e-08 m "
+            "(ten times Clipper's rounding)");
+  opt.rings = PocketRings::kAllArcs;  // no polyline ring: the chord tolerance is not used
+  EXPECT_FALSE(pocket_toolpath(p, opt).empty());
 }
 
 }  // namespace

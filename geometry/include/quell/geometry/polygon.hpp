@@ -83,19 +83,38 @@ enum class ContourSide { kOutside, kInside };
 std::vector<OffsetLoop> contour_toolpath(const Polygon& polygon, double tool_radius_m,
                                          ContourSide side, const OffsetOptions& options = {});
 
+/// How pocket_toolpath() computes its rings.
+enum class PocketRings {
+  /// Ring 0 (the finishing pass) by CGAL with true arcs; rings k >= 1 (roughing) by Clipper,
+  /// their round corners as chords within chord_tolerance_m. About 10x faster for 10 rings.
+  kArcFinishPolylineInner,
+  /// Every ring by CGAL with true arcs (offset_polygon): the slow baseline.
+  kAllArcs,
+  /// Every ring by Clipper as polylines (the fastest; no arcs at all).
+  kAllPolylines,
+};
+
 /// Options of pocket_toolpath().
 struct PocketOptions {
   double tool_radius_m = 0.0;    ///< > 0
   double stepover_m = 0.0;       ///< distance between rings, > 0 and <= 2 tool_radius_m
   std::size_t max_rings = 1000;  ///< >= 1; fewer rings if the region is used up first
-  OffsetOptions offset;
+  OffsetOptions offset;          ///< for the rings CGAL computes
+  PocketRings rings = PocketRings::kArcFinishPolylineInner;
+  /// For the polyline rings: how much nearer to the walls than its offset a point of a
+  /// polyline ring may lie (chord sagitta at round corners plus Clipper's 1 nm rounding), m;
+  /// finite and >= 40e-9. Points never lie farther than the offset by more than 4 nm.
+  double chord_tolerance_m = 1e-6;
 };
 
-/// Pocket rings: ring k (k = 0, 1, ...) is offset_polygon(polygon, -(tool_radius_m + k
-/// stepover_m)), each computed from the polygon itself (no accumulated error), until a ring
+/// Pocket rings: ring k (k = 0, 1, ...) is the offset of the polygon by -(tool_radius_m + k
+/// stepover_m), each computed from the polygon itself (no accumulated error), until a ring
 /// is empty or max_rings are made. rings[0] is the finishing pass along the walls and islands.
+/// A ring is offset_polygon() (true arcs) or, as options.rings selects, the same loops with
+/// round corners as polylines (Clipper; same loop order and orientation).
 /// Throws std::invalid_argument for a non-positive radius or stepover, stepover_m >
-/// 2 tool_radius_m (material would be left between rings) or max_rings == 0.
+/// 2 tool_radius_m (material would be left between rings), max_rings == 0 or a
+/// chord_tolerance_m below 40e-9 m (when polyline rings are asked for).
 std::vector<std::vector<OffsetLoop>> pocket_toolpath(const Polygon& polygon,
                                                      const PocketOptions& options);
 
