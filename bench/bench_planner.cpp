@@ -1,8 +1,10 @@
 // Pocket toolpaths: 10 rings of a 500-vertex polygon (the target: <= 100 ms) against
-// the baseline of one ring of the same polygon, and time_toolpath on the planned pocket
-// against sampling it at 1 kHz.
+// all rings by CGAL and one CGAL ring of the same polygon; nearest-point queries on a
+// 10k-segment path (target >= 5 M points/s) against Path::closest; time_toolpath on the
+// planned pocket against sampling it at 1 kHz.
 
 #include <cmath>
+#include <random>
 #include <vector>
 
 #include <benchmark/benchmark.h>
@@ -27,15 +29,33 @@ quell::geometry::Polygon star500() {
   return quell::geometry::Polygon::make(r);
 }
 
-void BM_Pocket500x10(benchmark::State& state) {
+void pocket500x10(benchmark::State& state, quell::geometry::PocketRings rings) {
   const auto p = star500();
   quell::geometry::PocketOptions o;
   o.tool_radius_m = 0.003;
   o.stepover_m = 0.002;
   o.max_rings = 10;
+  o.rings = rings;
   for (auto _ : state) benchmark::DoNotOptimize(quell::geometry::pocket_toolpath(p, o));
 }
+
+// The default: ring 0 with CGAL arcs, rings 1-9 by Clipper (chords within 1 um).
+void BM_Pocket500x10(benchmark::State& state) {
+  pocket500x10(state, quell::geometry::PocketRings::kArcFinishPolylineInner);
+}
 BENCHMARK(BM_Pocket500x10)->Unit(benchmark::kMillisecond);
+
+// Every ring by Clipper (chords within 1 um).
+void BM_Pocket500x10Polylines(benchmark::State& state) {
+  pocket500x10(state, quell::geometry::PocketRings::kAllPolylines);
+}
+BENCHMARK(BM_Pocket500x10Polylines)->Unit(benchmark::kMillisecond);
+
+// Every ring by CGAL with true arcs.
+void BM_Baseline_Pocket500x10Arcs(benchmark::State& state) {
+  pocket500x10(state, quell::geometry::PocketRings::kAllArcs);
+}
+BENCHMARK(BM_Baseline_Pocket500x10Arcs)->Unit(benchmark::kMillisecond);
 
 void BM_Baseline_OneRing500(benchmark::State& state) {
   const auto p = star500();
@@ -100,6 +120,7 @@ std::vector<quell::geometry::Point> queries(const quell::geometry::Path& p, std:
   return q;
 }
 
+// Queries in path order without a hint (the grid alone).
 void BM_PathIndexClosest10k(benchmark::State& state) {
   const auto path = spiral10k();
   const quell::geometry::PathIndex index(path);
@@ -112,6 +133,44 @@ void BM_PathIndexClosest10k(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * static_cast<long>(q.size()));
 }
 BENCHMARK(BM_PathIndexClosest10k)->Unit(benchmark::kMillisecond);
+
+// Queries in path order, each hinted with the previous answer's segment (contour-error
+// samples of a response follow the path).
+void BM_PathIndexClosestOrdered10k(benchmark::State& state) {
+  const auto path = spiral10k();
+  const quell::geometry::PathIndex index(path);
+  const auto q = queries(path, 10000);
+  for (auto _ : state) {
+    double sum = 0;
+    std::size_t hint = 0;
+    for (const auto& p : q) {
+      const auto r = index.closest(p, hint);
+      hint = r.segment;
+      sum += r.distance_m;
+    }
+    benchmark::DoNotOptimize(sum);
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<long>(q.size()));
+}
+BENCHMARK(BM_PathIndexClosestOrdered10k)->Unit(benchmark::kMillisecond);
+
+// Seeded random points within 0.5 mm of random places along the path, no hint (no locality
+// between queries).
+void BM_PathIndexClosestRandom10k(benchmark::State& state) {
+  const auto path = spiral10k();
+  const quell::geometry::PathIndex index(path);
+  std::mt19937 rng(20261214);
+  std::uniform_real_distribution<double> along(0.0, path.length_m()), off(-0.0005, 0.0005);
+  std::vector<quell::geometry::Point> q(10000);
+  for (auto& p : q) p = path.point_at(along(rng)) + quell::geometry::Point(off(rng), off(rng));
+  for (auto _ : state) {
+    double sum = 0;
+    for (const auto& p : q) sum += index.closest(p).distance_m;
+    benchmark::DoNotOptimize(sum);
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<long>(q.size()));
+}
+BENCHMARK(BM_PathIndexClosestRandom10k)->Unit(benchmark::kMillisecond);
 
 void BM_Baseline_PathClosest10k(benchmark::State& state) {
   const auto path = spiral10k();
@@ -129,8 +188,21 @@ const bool r3 = quell::bench::register_ratio(
     {"BM_PathIndexClosest10k", "BM_Baseline_PathClosest10k",
      "grid-indexed nearest point vs Path::closest over 10k segments (time per item)"});
 
+const bool r4 = quell::bench::register_ratio(
+    {"BM_PathIndexClosestOrdered10k", "BM_Baseline_PathClosest10k",
+     "hinted grid nearest point (queries in path order) vs Path::closest (time per item)"});
+const bool r5 = quell::bench::register_ratio(
+    {"BM_PathIndexClosestRandom10k", "BM_Baseline_PathClosest10k",
+     "grid nearest point (queries in random order) vs Path::closest (time per item)"});
+
 const bool r1 = quell::bench::register_ratio(
     {"BM_Pocket500x10", "BM_Baseline_OneRing500", "10 pocket rings vs one ring (500 vertices)"});
+const bool r6 = quell::bench::register_ratio(
+    {"BM_Pocket500x10", "BM_Baseline_Pocket500x10Arcs",
+     "10 pocket rings: CGAL ring 0 + Clipper rings 1-9 vs all 10 by CGAL"});
+const bool r7 =
+    quell::bench::register_ratio({"BM_Pocket500x10Polylines", "BM_Baseline_Pocket500x10Arcs",
+                                  "10 pocket rings: all by Clipper vs all by CGAL"});
 const bool r2 =
     quell::bench::register_ratio({"BM_TimeToolpathPocket", "BM_Baseline_SamplePocket1kHz",
                                   "timing a pocket vs sampling it at 1 kHz"});

@@ -219,8 +219,18 @@ int run_plan(const PlanArgs& a) {
         toolpath.cut(path, feed);
     };
     if (type == "pocket") {
-      check_keys(op, "job.operation", {"type", "stepover_mm", "max_rings", "lead_mm"});
+      check_keys(op, "job.operation", {"type", "stepover_mm", "max_rings", "lead_mm", "rings"});
       geometry::PocketOptions po;
+      const std::string ring_kind = text(op, "job.operation", "rings", "arc_finish");
+      if (ring_kind == "arc_finish")
+        po.rings = geometry::PocketRings::kArcFinishPolylineInner;
+      else if (ring_kind == "arcs")
+        po.rings = geometry::PocketRings::kAllArcs;
+      else if (ring_kind == "polylines")
+        po.rings = geometry::PocketRings::kAllPolylines;
+      else
+        fail_input(kWhere, "job.operation.rings = '" + ring_kind +
+                               "' must be 'arc_finish', 'arcs' or 'polylines'");
       po.tool_radius_m = radius;
       po.stepover_m = number(op, "job.operation", "stepover_mm") * kMm;
       const double rings = number_or(op, "job.operation", "max_rings", 1000);
@@ -237,6 +247,7 @@ int run_plan(const PlanArgs& a) {
         for (const auto& loop : pocket[k]) cut(loop.path, true);
       op_report = {{"type", "pocket"},
                    {"rings", pocket.size()},
+                   {"ring_kind", ring_kind},
                    {"stepover_m", po.stepover_m},
                    {"tool_radius_m", radius}};
     } else if (type == "contour") {

@@ -59,9 +59,9 @@ namespace {
 constexpr double kPruneMargin = 1e-9;
 
 // Squared distance from p to the box [x0, x1] x [y0, y1], m^2.
-double box_distance2(const Point& p, double x0, double y0, double x1, double y1) {
-  const double dx = std::max({x0 - p.x(), 0.0, p.x() - x1});
-  const double dy = std::max({y0 - p.y(), 0.0, p.y() - y1});
+inline double box_distance2(double px, double py, double x0, double y0, double x1, double y1) {
+  const double dx = std::max(std::max(x0 - px, px - x1), 0.0);
+  const double dy = std::max(std::max(y0 - py, py - y1), 0.0);
   return dx * dx + dy * dy;
 }
 }  // namespace
@@ -79,7 +79,8 @@ PathProjection PathIndex::closest(const Point& p, std::size_t hint_segment) cons
   best.distance_m = std::numeric_limits<double>::infinity();
   best.segment = std::numeric_limits<std::size_t>::max();
   if (hint_segment < segs.size()) {
-    const std::size_t lo = hint_segment == 0 ? 0 : hint_segment - 1;
+    // The hint and the segment after it (samples in order move forward along the path).
+    const std::size_t lo = hint_segment;
     const std::size_t hi = std::min(segs.size() - 1, hint_segment + 1);
     for (std::size_t s = lo; s <= hi; ++s) {
       const SegmentProjection sp = segs[s].closest(p);
@@ -94,11 +95,15 @@ PathProjection PathIndex::search(const Point& p, PathProjection best) const {
   const auto& segs = path_.segments();
   // Squared pruning radius: candidates beyond it cannot tie or beat the best.
   double prune2 = best.distance_m * best.distance_m * (1.0 + kPruneMargin);
-  const double fx = (p.x() - origin_.x()) / cell_m_;
-  const double fy = (p.y() - origin_.y()) / cell_m_;
+  const double px = p.x(), py = p.y();
+  const double fx = (px - origin_.x()) / cell_m_;
+  const double fy = (py - origin_.y()) / cell_m_;
   const auto ci = static_cast<std::ptrdiff_t>(clamp_cell(fx, nx_));
   const auto cj = static_cast<std::ptrdiff_t>(clamp_cell(fy, ny_));
   const auto nx = static_cast<std::ptrdiff_t>(nx_), ny = static_cast<std::ptrdiff_t>(ny_);
+  // The last few segments evaluated (a segment is listed in every cell its box touches).
+  std::size_t recent[4] = {best.segment, best.segment, best.segment, best.segment};
+  std::size_t next_recent = 0;
   auto visit = [&](std::ptrdiff_t i, std::ptrdiff_t j) {
     // The cell's square (the border cells extend to infinity: the grid covers the path's box,
     // and a point outside it belongs to the nearest border cell).
@@ -110,13 +115,22 @@ PathProjection PathIndex::search(const Point& p, PathProjection best) const {
                              : origin_.y() + static_cast<double>(j) * cell_m_;
     const double y1 = j == ny - 1 ? std::numeric_limits<double>::infinity()
                                   : origin_.y() + static_cast<double>(j + 1) * cell_m_;
-    if (box_distance2(p, x0, y0, x1, y1) > prune2) return;
+    if (box_distance2(px, py, x0, y0, x1, y1) > prune2) return;
     const std::size_t c = static_cast<std::size_t>(j * nx + i);
     for (std::size_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
       const Item& it = items_[k];
-      if (box_distance2(p, it.x0, it.y0, it.x1, it.y1) > prune2) continue;
+      if (box_distance2(px, py, it.x0, it.y0, it.x1, it.y1) > prune2) continue;
       const std::size_t s = it.segment;
-      const SegmentProjection sp = segs[s].closest(p);
+      if (s == recent[0] || s == recent[1] || s == recent[2] || s == recent[3]) continue;
+      recent[next_recent++ & 3u] = s;
+      const Segment& seg = segs[s];
+      if (seg.is_arc()) {
+        // Distance to the whole circle, a lower bound that needs no angle.
+        const Arc& a = seg.as_arc();
+        const double gap = (p - a.center).norm() - a.radius_m;
+        if (gap * gap > prune2) continue;
+      }
+      const SegmentProjection sp = seg.closest(p);
       if (sp.distance_m < best.distance_m ||
           (sp.distance_m == best.distance_m && s < best.segment)) {
         best = {s, path_.segment_start_s_m(s) + sp.s_m, sp.point, sp.distance_m};

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -127,6 +128,32 @@ TEST(CliPlan, WrittenGcodePlansToTheSameToolpath) {
   EXPECT_NEAR(second["toolpath"]["feed_length_m"].get<double>(),
               first["toolpath"]["feed_length_m"].get<double>(), 1e-7);
   EXPECT_EQ(second["toolpath"]["moves"].get<int>(), first["toolpath"]["moves"].get<int>() + 1);
+}
+
+// operation.rings: the same rings either way; arcs only where asked for (the lead arcs stay).
+TEST(CliPlan, PocketRingKinds) {
+  json job = json::parse(slurp(std::string(QUELL_EXAMPLES_DIR) + "/pocket_island.json"));
+  std::map<std::string, json> runs;
+  for (const std::string kind : {"arcs", "arc_finish", "polylines"}) {
+    SCOPED_TRACE(kind);
+    job["operation"]["rings"] = kind;
+    const CliRun r = quell("plan '" + write_job("rings-" + kind + ".json", job) + "' --out '" +
+                           (temp_dir() / ("plan-rings-" + kind)).string() + "' --json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    runs[kind] = json::parse(r.out);
+    EXPECT_EQ(runs[kind]["operation"]["ring_kind"], kind);
+  }
+  EXPECT_EQ(runs["arcs"]["operation"]["rings"], runs["polylines"]["operation"]["rings"]);
+  EXPECT_EQ(runs["arcs"]["operation"]["rings"], runs["arc_finish"]["operation"]["rings"]);
+  EXPECT_GT(runs["arcs"]["toolpath"]["arcs"].get<int>(),
+            runs["arc_finish"]["toolpath"]["arcs"].get<int>());
+  EXPECT_GT(runs["arc_finish"]["toolpath"]["arcs"].get<int>(),
+            runs["polylines"]["toolpath"]["arcs"].get<int>());
+  job["operation"]["rings"] = "spiral";
+  const CliRun bad = quell("plan '" + write_job("rings-bad.json", job) + "'");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("job.operation.rings = 'spiral' must be 'arc_finish', 'arcs' or "
+                                 "'polylines'"));
 }
 
 TEST(CliPlan, FixturesAndPlannedLinksNeedPartB) {

@@ -24,8 +24,8 @@ class PathIndex {
   /// The nearest point of the path to p: equal to path().closest(p). Never allocates; cost
   /// grows with the distance of p from the path (a far point visits many empty cells).
   [[nodiscard]] PathProjection closest(const Point& p) const;
-  /// The same answer as closest(p), but the search starts from segment hint_segment and its
-  /// neighbours (for samples taken in order along the path, pass the previous answer's
+  /// The same answer as closest(p), but the search starts from segment hint_segment and the
+  /// one after it (for samples taken in order along the path, pass the previous answer's
   /// segment): a near first candidate lets the grid search stop sooner. Any hint gives the
   /// exact answer; a hint >= path().segments().size() is ignored. Never allocates.
   [[nodiscard]] PathProjection closest(const Point& p, std::size_t hint_segment) const;
