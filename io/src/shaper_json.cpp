@@ -22,6 +22,7 @@ nlohmann::ordered_json shaper_to_json(const shaping::Shaper& shaper) {
   nlohmann::ordered_json doc = sequence_to_json(shaper.sequence);
   doc["family"] = std::string(shaping::to_string(shaper.family));
   doc["method"] = std::string(shaping::to_string(shaper.method));
+  if (!shaper.solver.empty()) doc["solver"] = shaper.solver;
   nlohmann::ordered_json modes = nlohmann::ordered_json::array();
   for (const auto& m :
        shaper.modes.empty() ? std::vector<shaping::Mode>{shaper.spec.mode} : shaper.modes)

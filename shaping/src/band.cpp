@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -162,6 +164,181 @@ Expected<BandShaper> si_with(std::size_t n, double f_m, double zeta, double vtol
   return no_solution(std::to_string(n) + " impulses: the band still exceeds V after 12 rounds");
 }
 
+// Interior maxima of the sequence's curve on [lo, hi] (ratios): the humps of an active set.
+std::vector<double> interior_maxima(const BandPeak& peak, double f_m, double lo, double hi,
+                                    double above) {
+  std::vector<double> out;
+  for (const SensitivityPoint& m : peak.maxima) {
+    const double r = m.frequency_hz / f_m;
+    if (m.residual > above && r > lo + 1e-6 && r < hi - 1e-6) out.push_back(r);
+  }
+  return out;
+}
+
+// Positive amplitudes and strictly increasing times: what the active set leaves out.
+bool positive_and_ordered(const SquareState& st) {
+  for (std::size_t i = 0; i < st.impulses.size(); ++i) {
+    if (!(st.impulses[i].amplitude > 0.0)) return false;
+    if (i > 0 && !(st.impulses[i].time_s > st.impulses[i - 1].time_s)) return false;
+  }
+  return true;
+}
+
+// First-order check that no further impulse shortens an SI found by the active-set solver:
+// an impulse of amplitude a >= 0 added at t in [0, t_n] changes the Lagrangian by
+// a p(t), p(t) = mu_gain + sum over level rows mu_j d g_j / d a (edges: g = V^2 / vtol^2 - 1,
+// humps: g = V^2 - vtol^2; the humps' slope rows have mu = 0 at an optimum), so the shaper is
+// a KKT point for any number of impulses only if p(t) >= 0 on [0, t_n] (p = 0 at its own
+// impulses). Checked on 64 times.
+bool no_impulse_helps(const ImpulseSequence& seq, const ActiveSetSolution& sol,
+                      const std::vector<VibrationLimit>& edges, double f_m, double zeta,
+                      double vtol) {
+  const double t_n = seq.duration_s();
+  std::vector<std::pair<std::complex<double>, double>> rows;  // (vibration vector, weight)
+  const std::size_t h = sol.state.hump_ratios.size();
+  for (std::size_t j = 0; j < h; ++j)
+    rows.push_back({vibration_vector(seq.impulses(), sol.state.hump_ratios[j] * f_m, zeta, t_n),
+                    2.0 * sol.multipliers[1 + 2 * j]});
+  for (std::size_t e = 0; e < edges.size(); ++e)
+    rows.push_back({vibration_vector(seq.impulses(), edges[e].ratio * f_m, zeta, t_n),
+                    2.0 * sol.multipliers[1 + 2 * h + e] / (vtol * vtol)});
+  std::vector<double> freqs;
+  for (std::size_t j = 0; j < h; ++j) freqs.push_back(sol.state.hump_ratios[j] * f_m);
+  for (const VibrationLimit& e : edges) freqs.push_back(e.ratio * f_m);
+  constexpr int kTimes = 64;
+  for (int i = 0; i <= kTimes; ++i) {
+    const Impulse added{t_n * i / kTimes, 1.0};
+    double p = sol.multipliers[0];
+    for (std::size_t r = 0; r < rows.size(); ++r) {
+      const std::complex<double> d =
+          vibration_vector(std::span<const Impulse>(&added, 1), freqs[r], zeta, t_n);
+      p += rows[r].second * (rows[r].first.real() * d.real() + rows[r].first.imag() * d.imag());
+    }
+    if (p < -1e-9) return false;
+  }
+  return true;
+}
+
+// The SI fast path for n impulses: KKT Newton (solve_min_length_active) on a guessed active
+// set -- unity gain, V = vtol at both band edges, each interior hump at vtol with zero slope
+// (report Eqs. 33-34, the hump ratios free) -- from the stretched widest shaper, whose interior
+// maxima are the first humps. After each solve the set changes as an active-set method's
+// does: the row whose multiplier pulls the wrong way (mu < 0: the hump or edge would rather
+// sit below vtol) leaves; a maximum of the curve above vtol that no row holds joins. Empty
+// when it does not settle on a verified shaper (positive amplitudes, ordered times, the whole
+// band within vtol); the caller then falls back to SLSQP.
+std::optional<BandShaper> si_active_from(std::size_t n, double f_m, double zeta, double vtol,
+                                         double lo, double hi, SquareState state, bool low_edge,
+                                         bool high_edge) {
+  constexpr double kSlack = 1e-11;
+  std::vector<double> humps = interior_maxima(
+      band_peak(sequence_of(state), zeta, lo * f_m, hi * f_m, 201), f_m, lo, hi, 0.0);
+  // Fewer rows than unknowns: without room for the humps, the edge the start is furthest
+  // below leaves.
+  if (2 * n - 1 <= 1 + humps.size() + (low_edge ? 1 : 0) + (high_edge ? 1 : 0) && low_edge &&
+      high_edge) {
+    const ImpulseSequence seq = sequence_of(state);
+    (residual_vibration(seq, lo * f_m, zeta) < residual_vibration(seq, hi * f_m, zeta)
+         ? low_edge
+         : high_edge) = false;
+  }
+  std::vector<std::vector<double>> seen;  // active sets tried: a repeat is a cycle
+  for (int round = 0; round < 8; ++round) {
+    std::vector<double> key = humps;
+    std::sort(key.begin(), key.end());
+    for (double& r : key) r = std::round(r * 1e3);
+    key.push_back(low_edge ? 1.0 : 0.0);
+    key.push_back(high_edge ? 1.0 : 0.0);
+    if (std::find(seen.begin(), seen.end(), key) != seen.end()) return std::nullopt;
+    seen.push_back(key);
+    ActiveSetProblem p;
+    p.equalities.impulses = n;
+    p.equalities.at_model = ModelCondition::kNone;
+    p.equalities.vtol = vtol;
+    p.equalities.free_humps = humps.size();
+    if (low_edge) p.at_level.push_back({lo, zeta, vtol});
+    if (high_edge) p.at_level.push_back({hi, zeta, vtol});
+    if (equation_count(p.equalities) + p.at_level.size() >= unknown_count(p.equalities))
+      return std::nullopt;
+    state.zero_ratios.clear();
+    state.hump_ratios = humps;
+    auto sol = solve_min_length_active(p, f_m, zeta, state);
+    if (!sol || !positive_and_ordered(sol->state)) return std::nullopt;
+    state = sol->state;
+    humps = state.hump_ratios;
+    // Rows: unity gain, (level, slope) per hump, then the edges.
+    double worst = -1e-9;
+    int drop = -1;  // hump index, or humps.size() + edge position
+    for (std::size_t j = 0; j < humps.size(); ++j)
+      if (sol->multipliers[1 + 2 * j] < worst) {
+        worst = sol->multipliers[1 + 2 * j];
+        drop = static_cast<int>(j);
+      }
+    for (std::size_t e = 0; e < p.at_level.size(); ++e)
+      if (sol->multipliers[1 + 2 * humps.size() + e] < worst) {
+        worst = sol->multipliers[1 + 2 * humps.size() + e];
+        drop = static_cast<int>(humps.size() + e);
+      }
+    if (drop >= 0) {
+      const auto d = static_cast<std::size_t>(drop);
+      if (d < humps.size()) {
+        humps.erase(humps.begin() + drop);
+      } else if (p.at_level[d - humps.size()].ratio == lo) {
+        low_edge = false;
+      } else {
+        high_edge = false;
+      }
+      continue;
+    }
+    const ImpulseSequence seq = sequence_of(state);
+    const BandPeak peak = band_peak(seq, zeta, lo * f_m, hi * f_m, 201);
+    if (peak.residual <= vtol + kSlack) {
+      if (!no_impulse_helps(seq, *sol, p.at_level, f_m, zeta, vtol)) return std::nullopt;
+      BandShaper out;
+      out.sequence = seq;
+      out.peak_in_band = peak.residual;
+      out.objective = seq.duration_s();
+      out.exchange_rounds = round + 1;
+      out.active_set = true;
+      return out;
+    }
+    bool added = false;
+    for (const SensitivityPoint& m : peak.maxima) {
+      if (!(m.residual > vtol + kSlack)) continue;
+      const double r = m.frequency_hz / f_m;
+      if (r <= lo + 1e-6) {
+        added = added || !low_edge;
+        low_edge = true;
+      } else if (r >= hi - 1e-6) {
+        added = added || !high_edge;
+        high_edge = true;
+      } else if (std::none_of(humps.begin(), humps.end(),
+                              [r](double h) { return std::abs(h - r) < 1e-4; })) {
+        humps.push_back(r);
+        added = true;
+      }
+    }
+    if (!added) return std::nullopt;
+  }
+  return std::nullopt;
+}
+
+// si_active_from the stretched widest shaper, first with the edges its curve reaches
+// (>= 0.9 vtol; both when neither), then, when that fails, with both edges. (The SLSQP path's
+// second start, the (n - 1)-impulse shaper with an impulse split, rescued none of the bench
+// grid's failures and only made them dearer.)
+std::optional<BandShaper> si_active(std::size_t n, double f_m, double zeta, double vtol, double lo,
+                                    double hi) {
+  const SquareState st = stretched_start(n, f_m, vtol, lo, hi);
+  const ImpulseSequence start = sequence_of(st);
+  bool low = residual_vibration(start, lo * f_m, zeta) >= 0.9 * vtol;
+  bool high = residual_vibration(start, hi * f_m, zeta) >= 0.9 * vtol;
+  if (!low && !high) low = high = true;
+  if (auto r = si_active_from(n, f_m, zeta, vtol, lo, hi, st, low, high)) return r;
+  if (low && high) return std::nullopt;
+  return si_active_from(n, f_m, zeta, vtol, lo, hi, st, true, true);
+}
+
 }  // namespace
 
 int si_tree_humps(double insensitivity, double zeta) {
@@ -191,7 +368,8 @@ std::optional<ImpulseSequence> si_fit(double frequency_hz, double zeta, double v
   return ImpulseSequence({{0.0, a1}, {t2 * damped_period_s(frequency_hz, zeta), 1.0 - a1}});
 }
 
-Expected<BandShaper> solve_si(double frequency_hz, double zeta, double vtol, double insensitivity) {
+Expected<BandShaper> solve_si(double frequency_hz, double zeta, double vtol, double insensitivity,
+                              BandSolver solver) {
   constexpr const char* kWhere = "shaping::solve_si";
   require_positive(kWhere, "frequency_hz", frequency_hz, "Hz");
   require_damping(kWhere, "zeta", zeta);
@@ -206,7 +384,17 @@ Expected<BandShaper> solve_si(double frequency_hz, double zeta, double vtol, dou
     first = si_tree_impulses(insensitivity, zeta);
   std::optional<BandShaper> best;
   std::string reasons;
-  for (int n = first; n <= 8; ++n) {
+  if (solver == BandSolver::kFast) {
+    // The first impulse count of the SLSQP path below; instead of also trying one more
+    // impulse, the multipliers show that none would help (no_impulse_helps). When the fast
+    // path finds nothing verified the whole design goes to SLSQP.
+    if (auto r = si_active(static_cast<std::size_t>(first), frequency_hz, zeta, vtol, lo, hi)) {
+      best = std::move(*r);
+      best->tree_impulses = first;
+    }
+  }
+  const bool fast = best.has_value();
+  for (int n = first; n <= 8 && !fast; ++n) {
     // The extra impulse after a success is a cheap try (small budget): its optimum is often
     // the n-impulse one with an impulse vanishing, where SLSQP converges slowly.
     auto r = si_with(static_cast<std::size_t>(n), frequency_hz, zeta, vtol, lo, hi, !best);

@@ -28,6 +28,29 @@ SquareProblem vector_problem(std::size_t impulses, const std::vector<VibrationLi
   return p;
 }
 
+// |V|^2 / level^2 - 1 at each limit (`vectors` = vector_problem(n, limits)) and, when `grad`
+// is not null, its gradient by the 2n - 1 amplitude and time columns (row-major, one row per
+// limit): the one formula of the vibration-limit rows, SLSQP's inequalities and the active-set
+// solver's equations.
+void limit_rows(const SquareProblem& vectors, const std::vector<VibrationLimit>& limits,
+                double zeta, const double* z, double* out, double* grad) {
+  const auto rows = static_cast<Eigen::Index>(equation_count(vectors));
+  const auto cols = static_cast<Eigen::Index>(2 * vectors.impulses - 1);
+  Eigen::VectorXd values(rows);
+  RowMatrix jac(grad != nullptr ? rows : 0, grad != nullptr ? cols : 0);
+  evaluate_equations(vectors, zeta, z, values.data(), grad != nullptr ? jac.data() : nullptr);
+  const auto k = static_cast<Eigen::Index>(limits.size());
+  for (Eigen::Index j = 0; j < k; ++j) {
+    const double l2 =
+        limits[static_cast<std::size_t>(j)].level * limits[static_cast<std::size_t>(j)].level;
+    const double c = values(1 + 2 * j), s = values(2 + 2 * j);
+    out[j] = (c * c + s * s) / l2 - 1.0;
+    if (grad != nullptr)
+      Eigen::Map<RowMatrix>(grad, k, cols).row(j) =
+          (2.0 / l2) * (c * jac.row(1 + 2 * j) + s * jac.row(2 + 2 * j));
+  }
+}
+
 struct Evaluator {
   const ConstrainedProblem* problem = nullptr;
   double zeta = 0.0;
@@ -79,23 +102,16 @@ struct Evaluator {
     if (grad != nullptr) g.setZero();
     Eigen::Index k = 0;
     if (!problem->limits.empty()) {
-      Eigen::VectorXd values;
-      RowMatrix jac;
-      vectors(limit_vectors, z, values, jac, grad != nullptr);
-      for (std::size_t j = 0; j < problem->limits.size(); ++j) {
-        const double l2 = problem->limits[j].level * problem->limits[j].level;
-        const double c = values(static_cast<Eigen::Index>(1 + 2 * j));
-        const double s = values(static_cast<Eigen::Index>(2 + 2 * j));
-        out[k] = (c * c + s * s) / l2 - 1.0;
-        // The vectors depend on amplitudes and times only (the first columns); zero and hump
-        // ratio columns of the gradient stay 0.
-        const Eigen::Index w = std::min(v, jac.cols());
-        if (grad != nullptr)
-          g.row(k).head(w) =
-              (2.0 / l2) * (c * jac.row(static_cast<Eigen::Index>(1 + 2 * j)).head(w) +
-                            s * jac.row(static_cast<Eigen::Index>(2 + 2 * j)).head(w));
-        ++k;
-      }
+      const auto nl = static_cast<Eigen::Index>(problem->limits.size());
+      const auto cols = static_cast<Eigen::Index>(amp_and_time_columns());
+      RowMatrix lg(grad != nullptr ? nl : 0, grad != nullptr ? cols : 0);
+      limit_rows(limit_vectors, problem->limits, zeta, z.data(), out + k,
+                 grad != nullptr ? lg.data() : nullptr);
+      // The vectors depend on amplitudes and times only (the first columns); zero and hump
+      // ratio columns of the gradient stay 0.
+      const Eigen::Index w = std::min(v, cols);
+      if (grad != nullptr) g.block(k, 0, nl, w) = lg.leftCols(w);
+      k += nl;
     }
     if (problem->peak) {
       double partial = 0.0;
@@ -411,6 +427,203 @@ Expected<ConstrainedSolution> solve_constrained(const ConstrainedProblem& proble
   }
   // Within the verified 1e-10, bounds met only to rounding (a time of -1e-29 s) are met.
   return finish(polished, worst);
+}
+
+namespace {
+
+// The rows of an active-set problem: g (k) and its Jacobian (k x m) at x.
+struct ActiveRows {
+  const ActiveSetProblem* p = nullptr;
+  double zeta = 0.0;
+  std::size_t n = 0, m = 0, ke = 0, kl = 0, kp = 0;
+  SquareProblem level_vectors;
+  RowMatrix jeq, jl;  // scratch
+
+  [[nodiscard]] std::size_t rows() const { return ke + kl + kp; }
+
+  void eval(const Eigen::VectorXd& x, Eigen::VectorXd& g, RowMatrix& jac) {
+    const auto ie = static_cast<Eigen::Index>(ke), il = static_cast<Eigen::Index>(kl);
+    const auto mm = static_cast<Eigen::Index>(m);
+    g.resize(static_cast<Eigen::Index>(rows()));
+    jac.setZero(static_cast<Eigen::Index>(rows()), mm);
+    jeq.resize(ie, mm);
+    evaluate_equations(p->equalities, zeta, x.data(), g.data(), jeq.data());
+    jac.topRows(ie) = jeq;
+    if (kl > 0) {
+      jl.resize(il, static_cast<Eigen::Index>(2 * n - 1));
+      limit_rows(level_vectors, p->at_level, zeta, x.data(), g.data() + ie, jl.data());
+      jac.block(ie, 0, il, jl.cols()) = jl;
+    }
+    for (std::size_t j = 0; j < kp; ++j) {
+      const ActivePartialSum& b = p->partial_sums[j];
+      const auto r = static_cast<Eigen::Index>(ke + kl + j);
+      double sum = 0.0;
+      for (std::size_t i = 0; i <= b.last; ++i) {
+        sum += x(static_cast<Eigen::Index>(i));
+        jac(r, static_cast<Eigen::Index>(i)) = b.sign;
+      }
+      g(r) = b.sign * sum - b.bound;
+    }
+  }
+};
+
+}  // namespace
+
+Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& problem,
+                                                    double frequency_hz, double zeta,
+                                                    const SquareState& start) {
+  constexpr const char* kWhere = "shaping::solve_min_length_active";
+  require_positive(kWhere, "frequency_hz", frequency_hz, "Hz");
+  require_damping(kWhere, "zeta", zeta);
+  const SquareProblem& eqp = problem.equalities;
+  if (!eqp.fixed_amplitudes.empty())
+    fail_input(kWhere, "equalities.fixed_amplitudes must be empty (amplitudes are free)");
+  if (eqp.impulses < 2)
+    fail_input(kWhere, "impulses = " + std::to_string(eqp.impulses) + " must be >= 2");
+  for (const VibrationLimit& l : problem.at_level) {
+    require_positive(kWhere, "at_level.ratio", l.ratio);
+    require_damping(kWhere, "at_level.zeta", l.zeta);
+    require_positive(kWhere, "at_level.level", l.level);
+  }
+  for (const ActivePartialSum& b : problem.partial_sums) {
+    if (!(b.last + 1 < eqp.impulses))
+      fail_input(kWhere, "partial_sums.last = " + std::to_string(b.last) + " must be < " +
+                             std::to_string(eqp.impulses - 1));
+    if (!(b.sign == 1.0 || b.sign == -1.0))
+      fail_input(kWhere, "partial_sums.sign = " + format_number(b.sign) + " must be +1 or -1");
+    require_positive(kWhere, "partial_sums.bound", b.bound);
+  }
+  require_in_range(kWhere, "max_iterations", problem.max_iterations, 1, true, 1000, true);
+
+  ActiveRows ar;
+  ar.p = &problem;
+  ar.zeta = zeta;
+  ar.n = eqp.impulses;
+  ar.m = unknown_count(eqp);
+  ar.ke = equation_count(eqp);
+  ar.kl = problem.at_level.size();
+  ar.kp = problem.partial_sums.size();
+  ar.level_vectors = vector_problem(ar.n, problem.at_level);
+  const auto m = static_cast<Eigen::Index>(ar.m);
+  const auto k = static_cast<Eigen::Index>(ar.rows());
+  if (k >= m)
+    fail_input(kWhere, "the active set has " + std::to_string(ar.rows()) + " rows for " +
+                           std::to_string(ar.m) + " unknowns; minimum length needs fewer");
+  const std::vector<double> packed = pack_state(eqp, start, frequency_hz);
+  Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(packed.data(), m);
+  const auto last = static_cast<Eigen::Index>(2 * ar.n - 2);  // tau_n's column
+  Eigen::VectorXd grad_f = Eigen::VectorXd::Zero(m);
+  grad_f(last) = 1.0;
+
+  ActiveSetSolution sol;
+  Eigen::VectorXd g, gp;
+  RowMatrix jac, jp;
+  // Onto the constraints: minimum-norm Newton steps (the point moves as little as it can),
+  // backtracking on |g| (far from the manifold a full step can overshoot); then the
+  // multipliers by least squares of grad f + J^T mu = 0.
+  Eigen::VectorXd mu;
+  auto restore = [&](int steps) -> bool {
+    for (int it = 0; it < steps; ++it) {
+      ar.eval(x, g, jac);
+      ++sol.jacobian_evaluations;
+      if (!g.allFinite()) return false;
+      if (g.lpNorm<Eigen::Infinity>() < 1e-10) break;
+      const Eigen::VectorXd step = jac.completeOrthogonalDecomposition().solve(-g);
+      if (!step.allFinite()) return false;
+      const double norm0 = g.norm();
+      double lambda = 1.0;
+      for (; lambda > 1e-3; lambda *= 0.5) {
+        ar.eval(x + lambda * step, gp, jp);
+        ++sol.jacobian_evaluations;
+        if (gp.allFinite() && gp.norm() < norm0) break;
+      }
+      x += lambda * step;
+    }
+    ar.eval(x, g, jac);
+    ++sol.jacobian_evaluations;
+    mu = jac.transpose().completeOrthogonalDecomposition().solve(-grad_f);
+    return g.allFinite() && mu.allFinite();
+  };
+  if (!restore(problem.max_iterations))
+    return no_solution("the constraints are not finite or singular at the start");
+
+  auto kkt_residual = [&](const Eigen::VectorXd& gv, const RowMatrix& jv,
+                          const Eigen::VectorXd& mv) {
+    Eigen::VectorXd r(m + k);
+    r.head(m) = grad_f + jv.transpose() * mv;
+    r.tail(k) = gv;
+    return r;
+  };
+  Eigen::VectorXd res = kkt_residual(g, jac, mu);
+  Eigen::MatrixXd kkt = Eigen::MatrixXd::Zero(m + k, m + k);
+  bool converged = false;
+  int restarts = 0;
+  for (int it = 0; it < problem.max_iterations; ++it) {
+    if (res.tail(k).lpNorm<Eigen::Infinity>() <= 1e-13 &&
+        res.head(m).lpNorm<Eigen::Infinity>() <= 1e-11) {
+      converged = true;
+      break;
+    }
+    // Hessian of the Lagrangian mu^T g (tau_n is linear) by forward differences of J^T mu.
+    const Eigen::VectorXd jt_mu = jac.transpose() * mu;
+    for (Eigen::Index c = 0; c < m; ++c) {
+      Eigen::VectorXd xp = x;
+      const double h = 1e-7 * std::max(1.0, std::abs(x(c)));
+      xp(c) += h;
+      ar.eval(xp, gp, jp);
+      ++sol.jacobian_evaluations;
+      kkt.block(0, c, m, 1) = (jp.transpose() * mu - jt_mu) / h;
+    }
+    const Eigen::MatrixXd hs =
+        0.5 * (kkt.topLeftCorner(m, m) + kkt.topLeftCorner(m, m).transpose());
+    kkt.topRightCorner(m, k) = jac.transpose();
+    kkt.bottomLeftCorner(k, m) = jac;
+    kkt.bottomRightCorner(k, k).setZero();
+    // The Newton step, backtracked on |KKT residual|. Far from the optimum the Hessian of the
+    // Lagrangian (with least-squares multipliers) can be indefinite and the step useless: then
+    // delta I is added to it (Levenberg), the step in the unknowns held to kMaxStep.
+    constexpr double kMaxStep = 0.5;
+    const double norm0 = res.norm();
+    bool improved = false;
+    for (double delta = 0.0; delta < 1e4 && !improved; delta = delta == 0.0 ? 1e-2 : 4.0 * delta) {
+      kkt.topLeftCorner(m, m) = hs;
+      kkt.topLeftCorner(m, m).diagonal().array() += delta;
+      const Eigen::VectorXd step = kkt.partialPivLu().solve(-res);
+      if (!step.allFinite()) continue;
+      if (delta > 0.0 && step.head(m).norm() > kMaxStep) continue;
+      for (double lambda = 1.0; lambda > 1e-3; lambda *= 0.5) {
+        const Eigen::VectorXd xt = x + lambda * step.head(m);
+        const Eigen::VectorXd mt = mu + lambda * step.tail(k);
+        ar.eval(xt, gp, jp);
+        ++sol.jacobian_evaluations;
+        const Eigen::VectorXd rt = kkt_residual(gp, jp, mt);
+        if (rt.allFinite() && rt.norm() < norm0) {
+          x = xt;
+          mu = mt;
+          g = gp;
+          jac = jp;
+          res = rt;
+          improved = true;
+          break;
+        }
+      }
+    }
+    ++sol.iterations;
+    // A stalled line search: back onto the constraints, fresh multipliers, go on (a few
+    // times at most).
+    if (!improved && (++restarts > 2 || !restore(10))) break;
+    if (!improved) res = kkt_residual(g, jac, mu);
+  }
+  sol.max_equation_error = res.tail(k).lpNorm<Eigen::Infinity>();
+  sol.max_stationarity = res.head(m).lpNorm<Eigen::Infinity>();
+  if (!converged && !(sol.max_equation_error <= 1e-12 && sol.max_stationarity <= 1e-9))
+    return no_solution("KKT Newton did not converge (constraint error " +
+                       format_number(sol.max_equation_error) + ", stationarity " +
+                       format_number(sol.max_stationarity) + ")");
+  sol.objective = x(last);
+  sol.multipliers.assign(mu.data(), mu.data() + k);
+  sol.state = unpack_state(eqp, std::vector<double>(x.data(), x.data() + m), frequency_hz);
+  return sol;
 }
 
 }  // namespace quell::shaping

@@ -15,8 +15,9 @@ namespace quell::io {
 inline constexpr std::string_view kShaperSchema = "quell.shaper/1";
 inline constexpr std::string_view kAnalysisSchema = "quell.analysis/1";
 
-/// {"schema":"quell.shaper/1","family":..., "method":..., "modes":[{"frequency_hz","zeta"}],
-///  "vtol" (EI families only), "impulses":[{"time_s","amplitude"}], "duration_s"}
+/// {"schema":"quell.shaper/1","family":..., "method":..., "solver" (when Shaper::solver is
+///  set: si's "active-set" or "slsqp"), "modes":[{"frequency_hz","zeta"}], "vtol" (EI families
+///  only), "impulses":[{"time_s","amplitude"}], "duration_s"}
 nlohmann::ordered_json shaper_to_json(const shaping::Shaper& shaper);
 
 /// A bare sequence as a quell.shaper/1 document with family "custom" and no modes.

@@ -37,6 +37,13 @@ int si_tree_impulses(double insensitivity, double zeta);
 std::optional<ImpulseSequence> si_fit(double frequency_hz, double zeta, double vtol,
                                       double insensitivity);
 
+/// How the SI is solved. kFast: the active-set KKT Newton (constrained.hpp,
+/// solve_min_length_active) from the SLSQP path's starts, the active set grown and shrunk
+/// from the band check and the multipliers' signs; SLSQP when that path finds no verified
+/// shaper. kSlsqp: SLSQP only (the cross-check, and the benchmark's baseline). Both return
+/// shapers verified against the whole band. (FS and LS have one solver each.)
+enum class BandSolver { kFast, kSlsqp };
+
 struct BandShaper {
   ImpulseSequence sequence;
   double band_low_hz = 0.0;  ///< band the design covers
@@ -45,11 +52,14 @@ struct BandShaper {
   double objective = 0.0;     ///< length in s (SI, FS) or mean V^2 (LS)
   int tree_impulses = 0;      ///< SI: the report's tree (V = 0.05) or the EI-count rule
   int exchange_rounds = 0;    ///< SI: rounds until the band held
+  /// SI: true when the active-set KKT Newton found the shaper, false when SLSQP did.
+  bool active_set = false;
 };
 
 /// SI shaper. insensitivity in (0, 1.5], vtol in (0, 0.25]. No solution when no impulse
 /// count up to 8 reaches the band.
-Expected<BandShaper> solve_si(double frequency_hz, double zeta, double vtol, double insensitivity);
+Expected<BandShaper> solve_si(double frequency_hz, double zeta, double vtol, double insensitivity,
+                              BandSolver solver = BandSolver::kFast);
 
 /// The other SI objective: the widest band for a given length. Returns the SI shaper with the
 /// largest insensitivity I (in (0, 1.5]) whose length is <= max_length_s, found by bisection

@@ -70,6 +70,50 @@ struct ConstrainedSolution {
   int evaluations = 0;         ///< objective evaluations by SLSQP
 };
 
+/// A partial-sum bound held as an equation by the active-set solver:
+/// sign (A_1 + ... + A_{last + 1}) = bound (sign +1: the upper bound P, -1: the lower -P).
+struct ActivePartialSum {
+  std::size_t last = 0;  ///< index of the last impulse summed (0-based, < impulses - 1)
+  double sign = 1.0;
+  double bound = 1.0;
+};
+
+/// The fast path of minimum-length designs: the constraints taken as active at the optimum,
+/// every one held as an equation, and minimum tau_n on the manifold they define. Unknowns as
+/// in ConstrainedProblem (free amplitudes, tau_2..tau_n, free zero and hump ratios).
+struct ActiveSetProblem {
+  SquareProblem equalities;              ///< unity gain, the family's equations, free humps...
+  std::vector<VibrationLimit> at_level;  ///< |V(ratio, zeta)| = level (active limits, edges)
+  std::vector<ActivePartialSum> partial_sums;
+  int max_iterations = 40;
+};
+
+struct ActiveSetSolution {
+  SquareState state;
+  double objective = 0.0;  ///< tau_n = w_m t_n
+  /// Lagrange multipliers mu with grad tau_n + sum mu_j grad g_j = 0, one per row: the
+  /// equalities' equations (equation_count order), then at_level (g = V^2 / level^2 - 1),
+  /// then partial_sums (g = sign * sum - bound). A row standing for an inequality g <= 0 is
+  /// rightly active when its mu >= 0.
+  std::vector<double> multipliers;
+  double max_equation_error = 0.0;  ///< largest |g|
+  double max_stationarity = 0.0;    ///< largest |grad tau_n + J^T mu|
+  int iterations = 0;
+  int jacobian_evaluations = 0;
+};
+
+/// Newton on the KKT conditions of min tau_n subject to every row of `problem` (the Hessian
+/// of the Lagrangian by forward differences of the analytic Jacobians; the point and the
+/// multipliers converge quadratically when the active set is right). First a few
+/// minimum-norm Newton steps onto the constraints, then multipliers by least squares, then
+/// KKT Newton with a backtracking line search on the KKT residual. No solution when it does
+/// not converge (|g| <= 1e-12, stationarity <= 1e-9). The caller checks what the active set
+/// leaves out (positivity, order, the band) and the multipliers' signs: a KKT point is only a
+/// candidate until verified.
+Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& problem,
+                                                    double frequency_hz, double zeta,
+                                                    const SquareState& start);
+
 /// Solves from `start` (same unknowns as the problem). Throws std::invalid_argument for a
 /// malformed problem (fixed amplitudes, bad limits, least squares without samples); no
 /// solution when SLSQP fails or the polished point misses a constraint by more than 1e-10.

@@ -106,6 +106,9 @@ struct Shaper {
   std::vector<Mode> modes;  ///< every mode the shaper was designed for
   ImpulseSequence sequence;
   Method method = Method::kClosedForm;
+  /// With Method::kSolved, which solver found it when a family has more than one: "active-set"
+  /// (si: the KKT Newton fast path, band.hpp) or "slsqp" (si: its fallback); empty otherwise.
+  std::string solver;
   std::vector<ConstraintCheck> checks;
 };
 

@@ -1,0 +1,168 @@
+// The SI fast path (active-set KKT Newton, constrained.hpp / band.hpp) against SLSQP on the
+// same requests, an independent closed form, and the bench grid it must cover.
+
+#include <cmath>
+#include <random>
+#include <stdexcept>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "quell/core/units.hpp"
+#include "quell/shaping/analysis.hpp"
+#include "quell/shaping/band.hpp"
+#include "quell/shaping/constrained.hpp"
+#include "quell/shaping/design.hpp"
+
+namespace qs = quell::shaping;
+
+namespace {
+
+// What every SI shaper promises, re-checked here: unity gain, positive amplitudes, ordered
+// times, V <= vtol on the whole band (scan + refined maxima).
+void expect_valid_si(const qs::BandShaper& s, double f, double zeta, double vtol, double I,
+                     const std::string& where) {
+  EXPECT_NEAR(s.sequence.gain(), 1.0, 1e-12) << where;
+  for (std::size_t i = 0; i < s.sequence.size(); ++i) {
+    EXPECT_GT(s.sequence[i].amplitude, 0.0) << where;
+    if (i > 0) EXPECT_GT(s.sequence[i].time_s, s.sequence[i - 1].time_s) << where;
+  }
+  const qs::BandPeak peak = qs::band_peak(s.sequence, zeta, (1 - I / 2) * f, (1 + I / 2) * f);
+  EXPECT_LE(peak.residual, vtol + 1e-9) << where;
+}
+
+}  // namespace
+
+TEST(ActiveSet, TwoImpulseLowEdgeMatchesClosedForm) {
+  // Two free impulses, unity gain and V = vtol at one frequency ratio lo, minimum length:
+  // the optimum is A = [1/2, 1/2] (V(r) = |cos(pi r f t_2)|), so t_2 = acos(vtol) / (pi lo f).
+  // Independent of the solver: a closed form.
+  for (const double lo : {0.9, 0.975, 1.1}) {
+    for (const double vtol : {0.03, 0.05, 0.1}) {
+      qs::ActiveSetProblem p;
+      p.equalities.impulses = 2;
+      p.equalities.at_model = qs::ModelCondition::kNone;
+      p.at_level.push_back({lo, 0.0, vtol});
+      // Start before the first zero of V at lo (t_2 < 1 / (2 lo f)): the branch of the optimum.
+      qs::SquareState start;
+      start.impulses = {{0.0, 0.55}, {0.35 / (lo * 2.0), 0.45}};
+      const auto r = qs::solve_min_length_active(p, 2.0, 0.0, start);
+      ASSERT_TRUE(r.has_value()) << r.error().reason;
+      const double t2 = std::acos(vtol) / (quell::kPi * lo * 2.0);
+      EXPECT_NEAR(r->state.impulses[1].time_s, t2, 1e-12) << lo << " " << vtol;
+      EXPECT_NEAR(r->state.impulses[0].amplitude, 0.5, 1e-12);
+      EXPECT_NEAR(r->objective, quell::rad_per_s(2.0) * t2, 1e-11);
+      // The limit pulls (the band edge would like to rise above vtol): mu > 0.
+      ASSERT_EQ(r->multipliers.size(), 2u);
+      EXPECT_GT(r->multipliers[1], 0.0);
+      EXPECT_LE(r->max_equation_error, 1e-12);
+      // Started beyond that zero it finds the other KKT point, V(lo) = vtol on the rising side
+      // (t_2 = (pi - acos(vtol)) / (pi lo f)), whose multiplier has the wrong sign: the check
+      // the callers make before accepting a point.
+      start.impulses[1].time_s = 0.65 / (lo * 2.0);
+      const auto w = qs::solve_min_length_active(p, 2.0, 0.0, start);
+      ASSERT_TRUE(w.has_value()) << w.error().reason;
+      EXPECT_NEAR(w->state.impulses[1].time_s,
+                  (quell::kPi - std::acos(vtol)) / (quell::kPi * lo * 2.0), 1e-12);
+      EXPECT_LT(w->multipliers[1], 0.0);
+    }
+  }
+}
+
+TEST(ActiveSet, RejectsMalformedProblems) {
+  qs::SquareState start;
+  start.impulses = {{0.0, 0.5}, {0.5, 0.5}};
+  qs::ActiveSetProblem p;
+  p.equalities.impulses = 2;
+  p.equalities.at_model = qs::ModelCondition::kNone;
+  p.at_level = {{0.9, 0.0, 0.05}, {1.1, 0.0, 0.05}};  // 3 rows for 3 unknowns
+  EXPECT_THAT([&] { (void)qs::solve_min_length_active(p, 1.0, 0.0, start); },
+              ::testing::ThrowsMessage<std::invalid_argument>(
+                  ::testing::HasSubstr("3 rows for 3 unknowns")));
+  p.at_level = {{0.9, 0.0, -0.05}};
+  EXPECT_THAT(
+      [&] { (void)qs::solve_min_length_active(p, 1.0, 0.0, start); },
+      ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("at_level.level")));
+  p.at_level = {{0.9, 0.0, 0.05}};
+  p.partial_sums = {{1, 1.0, 1.0}};
+  EXPECT_THAT([&] { (void)qs::solve_min_length_active(p, 1.0, 0.0, start); },
+              ::testing::ThrowsMessage<std::invalid_argument>(
+                  ::testing::HasSubstr("partial_sums.last = 1 must be < 1")));
+  p.partial_sums.clear();
+  EXPECT_THAT(
+      [&] { (void)qs::solve_min_length_active(p, -1.0, 0.0, start); },
+      ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("frequency_hz")));
+}
+
+TEST(SiFast, AgreesWithSlsqpOnSeededRequests) {
+  const unsigned seed = 20261214;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> freq(0.3, 30.0), width(0.04, 0.8), zeta(0.0, 0.12),
+      level(0.03, 0.08);
+  int fast = 0;
+  constexpr int kCases = 16;
+  for (int k = 0; k < kCases; ++k) {
+    const double f = freq(rng), I = width(rng), z = zeta(rng), v = level(rng);
+    const std::string where = "seed " + std::to_string(seed) + " case " + std::to_string(k) +
+                              ": f " + std::to_string(f) + " I " + std::to_string(I) + " zeta " +
+                              std::to_string(z) + " vtol " + std::to_string(v);
+    const auto a = qs::solve_si(f, z, v, I, qs::BandSolver::kFast);
+    const auto b = qs::solve_si(f, z, v, I, qs::BandSolver::kSlsqp);
+    ASSERT_TRUE(a.has_value()) << where << ": " << a.error().reason;
+    ASSERT_TRUE(b.has_value()) << where << ": " << b.error().reason;
+    EXPECT_FALSE(b->active_set) << where;
+    expect_valid_si(*a, f, z, v, I, where);
+    expect_valid_si(*b, f, z, v, I, where);
+    EXPECT_NEAR(a->objective, b->objective, 1e-6 * b->objective) << where;
+    fast += a->active_set ? 1 : 0;
+  }
+  // The comparison above means something only if the fast path answered some of them.
+  EXPECT_GE(fast, kCases / 3) << "seed " << seed << ": the fast path answered " << fast << " of "
+                              << kCases;
+}
+
+TEST(SiFast, TakenOnTheBenchGrid) {
+  // bench/bench_design.cpp's BM_Design_Si grid. The fast path answered 17 of the 30 when it
+  // was written (the rest go to SLSQP, see docs/shapers.md); fewer means a silent fallback.
+  // Each answer is cross-checked against SLSQP.
+  int fast = 0, cases = 0;
+  std::string which;
+  for (const double I : {0.05, 0.2, 0.3, 0.5, 0.8})
+    for (const double z : {0.0, 0.05, 0.1})
+      for (const double v : {0.03, 0.05}) {
+        ++cases;
+        const std::string where =
+            "I " + std::to_string(I) + " zeta " + std::to_string(z) + " vtol " + std::to_string(v);
+        const auto a = qs::solve_si(1.0, z, v, I);
+        ASSERT_TRUE(a.has_value()) << where;
+        expect_valid_si(*a, 1.0, z, v, I, where);
+        if (!a->active_set) continue;
+        ++fast;
+        which += "\n  " + where;
+        const auto b = qs::solve_si(1.0, z, v, I, qs::BandSolver::kSlsqp);
+        ASSERT_TRUE(b.has_value()) << where;
+        EXPECT_NEAR(a->objective, b->objective, 1e-6 * b->objective) << where;
+      }
+  EXPECT_GE(fast, 17) << "fast path on " << fast << " of " << cases << ":" << which;
+}
+
+TEST(SiFast, DesignReportsTheSolver) {
+  qs::ShaperSpec spec;
+  spec.mode = {1.0, 0.0};
+  spec.vtol = 0.05;
+  spec.insensitivity = 0.3;  // a bench-grid case the fast path answers
+  const auto s = qs::design(qs::Family::kSi, spec);
+  ASSERT_TRUE(s.has_value()) << s.error().reason;
+  EXPECT_EQ(s->method, qs::Method::kSolved);
+  EXPECT_EQ(s->solver, "active-set");
+  spec.insensitivity = 0.05;
+  spec.vtol = 0.03;  // one it does not (three impulses from the stretched EI: no convergence)
+  const auto t = qs::design(qs::Family::kSi, spec);
+  ASSERT_TRUE(t.has_value()) << t.error().reason;
+  EXPECT_EQ(t->solver, "slsqp");
+  // Other solver families leave it empty.
+  const auto ei = qs::design(qs::Family::kEi, qs::ShaperSpec{{1.0, 0.05}});
+  ASSERT_TRUE(ei.has_value());
+  EXPECT_TRUE(ei->solver.empty());
+}
