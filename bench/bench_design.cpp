@@ -89,12 +89,17 @@ std::vector<Case> two_mode_cases() {
   return c;
 }
 
-std::vector<Case> si_cases() {
+// The SI grid with the given solver; *fast counts the designs the active-set path answered.
+std::vector<Case> si_cases(quell::shaping::BandSolver solver, int* fast) {
   std::vector<Case> c;
   for (double I : {0.05, 0.2, 0.3, 0.5, 0.8})
     for (double z : {0.0, 0.05, 0.1})
       for (double v : {0.03, 0.05})
-        c.push_back([=] { return quell::shaping::solve_si(1.0, z, v, I).has_value(); });
+        c.push_back([=] {
+          const auto r = quell::shaping::solve_si(1.0, z, v, I, solver);
+          if (r && r->active_set) ++*fast;
+          return r.has_value();
+        });
   return c;
 }
 
@@ -171,8 +176,19 @@ void BM_Design_ThreeModeZvdDirect(benchmark::State& s) {
   run_grid(s, three_mode_cases());
 }
 
+// Default SI (active-set fast path, SLSQP fallback) and the SLSQP-only baseline on the same
+// grid; "fast_share" is the fraction of designs the fast path answered (per iteration).
+void si_grid(benchmark::State& s, quell::shaping::BandSolver solver) {
+  int fast = 0;
+  run_grid(s, si_cases(solver, &fast));
+  s.counters["fast_share"] =
+      static_cast<double>(fast) / (30.0 * static_cast<double>(s.iterations()));
+}
 void BM_Design_Si(benchmark::State& s) {
-  run_grid(s, si_cases());
+  si_grid(s, quell::shaping::BandSolver::kFast);
+}
+void BM_Design_Si_Slsqp(benchmark::State& s) {
+  si_grid(s, quell::shaping::BandSolver::kSlsqp);
 }
 void BM_Design_Fs(benchmark::State& s) {
   run_grid(s, fs_cases());
@@ -234,7 +250,9 @@ BENCHMARK(BM_Design_NegEi_Warm)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Design_NegEi_Cold)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Design_TwoModeZvdDirect)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Design_ThreeModeZvdDirect)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Design_Si)->Unit(benchmark::kMillisecond)->Iterations(1);
+// Each case's time is its best over the iterations; three give a stable per-case median.
+BENCHMARK(BM_Design_Si)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_Design_Si_Slsqp)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_Design_Fs)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_Design_Ls)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Ls_Qp)->Unit(benchmark::kMillisecond);
@@ -247,6 +265,9 @@ const bool r1 =
                                   "damped EI grid: warm start vs continuation from zeta = 0"});
 const bool r2 = quell::bench::register_ratio(
     {"BM_Design_Ei3_Warm", "BM_Design_Ei3_Cold", "damped 3-hump EI grid: warm vs cold"});
+const bool r7 = quell::bench::register_ratio(
+    {"BM_Design_Si", "BM_Design_Si_Slsqp",
+     "SI grid: active-set KKT Newton (SLSQP fallback) vs SLSQP only, same problems"});
 const bool r4 = quell::bench::register_ratio(
     {"BM_Design_Si", "BM_Design_Ei1_Warm",
      "SI grid (SLSQP + exchange) vs the damped EI grid (square Newton)"});

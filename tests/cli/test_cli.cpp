@@ -268,6 +268,7 @@ TEST(Cli, BandAndLimitedDesignsEndToEnd) {
   const json s = json::parse(si.out);
   EXPECT_EQ(s["family"], "si");
   EXPECT_EQ(s["method"], "solver");
+  EXPECT_EQ(s["solver"], "active-set");  // the SI fast path answered (docs/shapers.md)
   EXPECT_DOUBLE_EQ(s["insensitivity"].get<double>(), 0.3);
   EXPECT_NEAR(s["band_hz"][0].get<double>(), 1.7, 1e-12);
   EXPECT_NEAR(s["band_hz"][1].get<double>(), 2.3, 1e-12);
@@ -280,6 +281,7 @@ TEST(Cli, BandAndLimitedDesignsEndToEnd) {
   EXPECT_NEAR(l["impulses"][2]["amplitude"].get<double>(), 1.82, 0.006);
   EXPECT_DOUBLE_EQ(l["limits"][0]["frequency_hz"].get<double>(), 7.0);
   EXPECT_DOUBLE_EQ(l["limits"][0]["level"].get<double>(), 0.5);
+  EXPECT_FALSE(l.contains("solver"));  // one solver: no detail
 
   const CliRun fs = quell("shaper design fs --band 1.6:2.4 --samples 7 --json");
   ASSERT_EQ(fs.code, 0) << fs.err;
