@@ -265,14 +265,15 @@ const bool r1 =
                                   "damped EI grid: warm start vs continuation from zeta = 0"});
 const bool r2 = quell::bench::register_ratio(
     {"BM_Design_Ei3_Warm", "BM_Design_Ei3_Cold", "damped 3-hump EI grid: warm vs cold"});
+// Ratios match the full benchmark names, "/iterations:N" included (bench_main.cpp).
 const bool r7 = quell::bench::register_ratio(
-    {"BM_Design_Si", "BM_Design_Si_Slsqp",
+    {"BM_Design_Si/iterations:3", "BM_Design_Si_Slsqp/iterations:3",
      "SI grid: active-set KKT Newton (SLSQP fallback) vs SLSQP only, same problems"});
 const bool r4 = quell::bench::register_ratio(
-    {"BM_Design_Si", "BM_Design_Ei1_Warm",
+    {"BM_Design_Si/iterations:3", "BM_Design_Ei1_Warm",
      "SI grid (SLSQP + exchange) vs the damped EI grid (square Newton)"});
 const bool r5 = quell::bench::register_ratio(
-    {"BM_Design_NegEi_Limited", "BM_Design_NegEi_Unlimited",
+    {"BM_Design_NegEi_Limited/iterations:1", "BM_Design_NegEi_Unlimited",
      "negative EI with a 50% limit at a high mode vs without (same grid)"});
 const bool r6 = quell::bench::register_ratio(
     {"BM_Ls_Qp", "BM_Ls_Slsqp", "ls grid: exact active-set QP vs SLSQP on the same problems"});
