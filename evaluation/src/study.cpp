@@ -427,6 +427,37 @@ Expected<StudyScores> run_case(const char* where, const StudyCase& c, StudyWorks
     r.tracking = {delay, std::sqrt(worst), std::sqrt(sum2 / static_cast<double>(last - first))};
   }
 
+  // The mean square split: the shaped command's own distance from the shape, and the
+  // response's distance from the command.
+  {
+    const double* cx = ws.command.axes[0].data();
+    const double* cy = ws.command.axes[1].data();
+    double shaping2 = 0.0, vibration2 = 0.0, contour2 = 0.0;
+    if (circle) {
+      const double radius = c.size_m;
+#pragma omp simd reduction(+ : shaping2, vibration2, contour2)
+      for (std::size_t k = first; k < last; ++k) {
+        const double e = std::sqrt(cx[k] * cx[k] + cy[k] * cy[k]) - radius;
+        const double dx = x[k] - cx[k], dy = y[k] - cy[k];
+        const double ce = ws.errors[k - first];
+        shaping2 += e * e;
+        vibration2 += dx * dx + dy * dy;
+        contour2 += ce * ce;
+      }
+    } else {
+      for (std::size_t k = first; k < last; ++k) {
+        const double e = desired.distance(geometry::Point(cx[k], cy[k]));
+        const double dx = x[k] - cx[k], dy = y[k] - cy[k];
+        const double ce = ws.errors[k - first];
+        shaping2 += e * e;
+        vibration2 += dx * dx + dy * dy;
+        contour2 += ce * ce;
+      }
+    }
+    const auto count = static_cast<double>(last - first);
+    r.split = {shaping2 / count, vibration2 / count, contour2 / count};
+  }
+
   r.contour = summarize_in_place(ws.errors);
   r.residual = detail::residual_unchecked(ws.response, ws.command, r.rest_s);
   if (r.residual.per_axis_max_m.empty())

@@ -312,4 +312,14 @@ std::vector<SweepRow> run_sweep(const StudyGrid& grid, const SweepOptions& optio
   return rows;
 }
 
+StudyGrid robustness_grid(StudyShape shape) {
+  StudyGrid g;
+  g.base.shape = shape;
+  g.base.f1_hz = 1.0;
+  for (const char* axis : {"ratio=1,1.5", "zeta=0,0.05", "cycles=15,17", "angle=0,30",
+                           "freq=0.8,1.2", "shaper=zvd,ei"})
+    g.axes.push_back(parse_sweep_axis(axis));
+  return g;
+}
+
 }  // namespace quell::evaluation

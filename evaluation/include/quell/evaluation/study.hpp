@@ -150,6 +150,21 @@ struct TrackingStats {
   double rms_m = 0.0;
 };
 
+/// The mean square contour error of a case split by cause, over the scored window (samples k):
+/// what the shaped command itself does to the shape, and what the machine's vibration adds.
+/// By the triangle inequality sqrt(contour_ms) <= sqrt(shaping_ms) + sqrt(vibration_ms).
+struct ErrorSplit {
+  /// mean_k d(command_k, shape)^2, m^2: the contour error a rigid stage following the shaped
+  /// (and compensated, if asked) command would have: corner rounding, the radius shrink.
+  /// 0 up to rounding when unshaped.
+  double shaping_ms_m2 = 0.0;
+  /// mean_k |response_k - command_k|^2, m^2: the residual-vibration part (the stage's lag and
+  /// ringing about the command it was given).
+  double vibration_ms_m2 = 0.0;
+  /// mean_k d(response_k, shape)^2 = contour.rms_m^2, m^2.
+  double contour_ms_m2 = 0.0;
+};
+
 /// Every score of a case (what a sweep keeps).
 struct StudyScores {
   std::string shaper_method = "none";  ///< "none", "closed-form" or "solver"
@@ -166,6 +181,7 @@ struct StudyScores {
   std::optional<SquareStats> square;
   std::optional<ScanStats> scan;
   TrackingStats tracking;
+  ErrorSplit split;        ///< mean square contour error: shaping part, vibration part
   ResidualStats residual;  ///< after rest_s
 };
 

@@ -96,4 +96,10 @@ struct SweepOptions {
 /// Throws std::invalid_argument for bad input in any case, naming the lowest such case.
 std::vector<SweepRow> run_sweep(const StudyGrid& grid, const SweepOptions& options = {});
 
+/// The report's parameters for the frequency-robustness comparison of ZVD and EI (FIGS. 51,
+/// 57; issue 7): base f1 = 1 Hz, axes ratio = 1, 1.5; zeta = 0, 0.05; cycles = 15, 17 (the
+/// cycles per square of FIGS. 52-57; the same for circles); angle = 0, 30 deg;
+/// freq = 0.8, 1.2 (20 % frequency error either way); shaper = zvd, ei (fastest). 64 cases.
+StudyGrid robustness_grid(StudyShape shape);
+
 }  // namespace quell::evaluation
