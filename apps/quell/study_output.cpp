@@ -150,8 +150,6 @@ std::string study_table(const std::vector<const evaluation::StudyResult*>& resul
   return os.str();
 }
 
-}  // namespace quell::cli
-
 // ------------------------------------------------------------------------ the HTML report
 
 namespace {

@@ -178,27 +178,33 @@ TEST(Cli, EvaluateShapedBeatsUnshaped) {
   EXPECT_EQ(quell("evaluate --shape hexagon").code, 2);
 }
 
-TEST(Cli, DemoWritesItsPlotsAndTable) {
+TEST(Cli, DemoWritesTheStudyPageAndItsFindings) {
   const auto out = temp_dir() / "demo";
   const CliRun r = quell("demo --out '" + out.string() + "'");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("circle"));
   EXPECT_THAT(r.out, HasSubstr("square"));
-  for (const char* f : {"circle_r1.svg", "circle_r1.5.svg", "square_r1.svg", "square_r1.5.svg",
-                        "sensitivity.svg", "circle_r1_error.svg", "square_r1.5_error.svg"}) {
-    const std::string svg = slurp(out / f);
-    EXPECT_THAT(svg, HasSubstr("</svg>")) << f;
-    EXPECT_THAT(svg, HasSubstr("zvd")) << f;
-  }
+  EXPECT_THAT(r.out, HasSubstr("index.html"));
   const json d = json::parse(slurp(out / "demo.json"));
   EXPECT_EQ(d["schema"], "quell.demo/1");
-  ASSERT_EQ(d["results"].size(), 12u);
-  // The table's claim, checked from the JSON: for every shape and ratio, ZVD and EI leave a
+  // One page with every plot inline and its data beside it.
+  const std::string html = slurp(out / "index.html");
+  for (const auto& id : d["plots"]) {
+    EXPECT_THAT(html, HasSubstr("<figure id=\"" + id.get<std::string>() + "\"")) << id;
+    EXPECT_TRUE(std::filesystem::exists(out / (id.get<std::string>() + ".csv"))) << id;
+  }
+  for (const auto& f : d["files"])
+    EXPECT_TRUE(std::filesystem::exists(out / f.get<std::string>())) << f;
+  for (const char* f : {"circle-sweep.csv", "square-sweep.json", "scan-sweep.csv"})
+    EXPECT_TRUE(std::filesystem::exists(out / f)) << f;
+  EXPECT_THAT(slurp(out / "square-sweep.csv"), HasSubstr("shaping_ms_m2,vibration_ms_m2"));
+  // The base results: circle, square, scan, each unshaped, zv, zvd, ei. Shaping leaves a
   // smaller contour error and residual vibration than the unshaped command.
-  for (std::size_t i = 0; i < 12; i += 3) {
+  ASSERT_EQ(d["results"].size(), 12u);
+  for (std::size_t i = 0; i < 12; i += 4) {
     const auto& un = d["results"][i];
     ASSERT_EQ(un["conditions"]["shaper"], "unshaped");
-    for (std::size_t j = i + 1; j < i + 3; ++j) {
+    for (std::size_t j = i + 2; j < i + 4; ++j) {  // zvd, ei
       const auto& sh = d["results"][j];
       EXPECT_LT(sh["contour_error_m"]["max"].get<double>(),
                 un["contour_error_m"]["max"].get<double>())
@@ -207,7 +213,42 @@ TEST(Cli, DemoWritesItsPlotsAndTable) {
           << sh["label"];
     }
   }
+  // The findings' numbers agree with the claims they state.
+  const json& f = d["findings"];
+  for (const auto& row : f["envelope_vs_damping"]["rows"]) {
+    if (row["shaper"] == "zvd") {
+      EXPECT_NEAR(row["zeta0_mm"].get<double>(), row["zeta0.05_mm"].get<double>(),
+                  0.01 * row["zeta0_mm"].get<double>())
+          << row;
+    }
+  }
+  const json& cyc = f["unshaped_error_vs_cycles"]["rows"];
+  EXPECT_GT(cyc.front()["circle_unshaped_envelope_mm"].get<double>(),
+            5.0 * cyc.back()["circle_unshaped_envelope_mm"].get<double>());
+  const json& split = f["ei_vs_zvd_off_frequency"]["mean_square_split"]["square"];
+  EXPECT_EQ(split["conditions"], 32);
+  bool restored = false;
+  for (const auto& row : f["larger_radius_compensation"]["rows"])
+    if (row["shaper"] == "zvd" && row["compensation"] == "shaper+stage")
+      restored = std::abs(row["lsq_radius_error_mm"].get<double>()) < 0.01;
+  EXPECT_TRUE(restored) << f["larger_radius_compensation"];
   EXPECT_EQ(std::filesystem::exists(out / "demo.json.tmp"), false);
+}
+
+TEST(Cli, DemoIsDeterministic) {
+  // Same bytes whatever the thread count (the sweeps keep grid order).
+  const auto one = temp_dir() / "demo-1", two = temp_dir() / "demo-2";
+  ASSERT_EQ(quell("demo --threads 1 --out '" + one.string() + "'").code, 0);
+  ASSERT_EQ(quell("demo --threads 2 --out '" + two.string() + "'").code, 0);
+  const json d = json::parse(slurp(one / "demo.json"));
+  for (const auto& f : d["files"]) {
+    const std::string name = f.get<std::string>();
+    if (name == "demo.json") continue;  // holds the folder name
+    EXPECT_EQ(slurp(one / name), slurp(two / name)) << name;
+  }
+  json d2 = json::parse(slurp(two / "demo.json"));
+  d2["out"] = d["out"];
+  EXPECT_EQ(d, d2);
 }
 
 TEST(Cli, TwoModesDirectAndConvolved) {

@@ -3,6 +3,7 @@
 // every plot (inline SVG) and table the report's manifest lists, by id, and it renders a
 // screenshot.
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -82,47 +83,77 @@ TEST(CliStudy, WritesSweepFilesAndAReport) {
             2);
 }
 
-TEST(CliStudy, ReportPassesTheBrowserCheck) {
+namespace {
+
+// Opens out/index.html in headless Chromium: the DOM holds every plot (a <figure> with an
+// inline <svg> and a <polyline>) and every table (with cells) that `manifest` lists, and a
+// screenshot renders.
+void check_in_browser(const std::filesystem::path& out, const json& manifest) {
   ASSERT_TRUE(std::filesystem::exists(kChromium))
       << kChromium << " is missing: the browser test needs Debian's chromium package; install "
       << "it with `bash scripts/install-deps.sh` (or apt-get install -y "
          "--no-install-recommends chromium)";
+  const auto page = "file://" + (out / "index.html").string();
+  const auto dom_file = out / "dom.html";
+  const std::string flags = std::string(kChromium) +
+                            " --headless --no-sandbox --disable-gpu --no-first-run "
+                            "--disable-dev-shm-usage --user-data-dir='" +
+                            (out / "profile").string() + "'";
+  ASSERT_EQ(
+      std::system(
+          (flags + " --dump-dom '" + page + "' > '" + dom_file.string() + "' 2>/dev/null").c_str()),
+      0);
+  const std::string dom = slurp(dom_file);
+  ASSERT_THAT(dom, HasSubstr("</html>"));
+  ASSERT_GE(manifest["plots"].size(), 4u);
+  ASSERT_GE(manifest["tables"].size(), 2u);
+  for (const auto& id : manifest["plots"]) {
+    const std::string fig = element(dom, "figure", id.get<std::string>());
+    EXPECT_THAT(fig, HasSubstr("<svg")) << id;
+    EXPECT_THAT(fig, HasSubstr("<polyline")) << id;
+  }
+  for (const auto& id : manifest["tables"]) {
+    const std::string t = element(dom, "table", id.get<std::string>());
+    EXPECT_THAT(t, HasSubstr("<td>")) << id;
+  }
+  const auto png = out / "screenshot.png";
+  ASSERT_EQ(std::system((flags + " --hide-scrollbars --window-size=1280,2400 --screenshot='" +
+                         png.string() + "' '" + page + "' >/dev/null 2>&1")
+                            .c_str()),
+            0);
+  std::ifstream in(png, std::ios::binary);
+  char sig[8] = {};
+  in.read(sig, 8);
+  EXPECT_EQ(std::string(sig + 1, 3), "PNG");
+  EXPECT_GT(std::filesystem::file_size(png), 10000u);
+}
+
+}  // namespace
+
+TEST(CliStudy, ReportPassesTheBrowserCheck) {
   for (const std::string shape : {"circle", "square", "scan"}) {
     SCOPED_TRACE(shape);
     const auto out = run_report(shape);
-    const json m = json::parse(slurp(out / "report.json"));
-    const auto page = "file://" + (out / "index.html").string();
-    const auto dom_file = out / "dom.html";
-    const std::string flags = std::string(kChromium) +
-                              " --headless --no-sandbox --disable-gpu --no-first-run "
-                              "--disable-dev-shm-usage --user-data-dir='" +
-                              (out / "profile").string() + "'";
-    ASSERT_EQ(
-        std::system((flags + " --dump-dom '" + page + "' > '" + dom_file.string() + "' 2>/dev/null")
-                        .c_str()),
-        0);
-    const std::string dom = slurp(dom_file);
-    ASSERT_THAT(dom, HasSubstr("</html>"));
-    ASSERT_GE(m["plots"].size(), 4u);
-    ASSERT_GE(m["tables"].size(), 2u);
-    for (const auto& id : m["plots"]) {
-      const std::string fig = element(dom, "figure", id.get<std::string>());
-      EXPECT_THAT(fig, HasSubstr("<svg")) << id;
-      EXPECT_THAT(fig, HasSubstr("<polyline")) << id;
-    }
-    for (const auto& id : m["tables"]) {
-      const std::string t = element(dom, "table", id.get<std::string>());
-      EXPECT_THAT(t, HasSubstr("<td>")) << id;
-    }
-    const auto png = out / "screenshot.png";
-    ASSERT_EQ(std::system((flags + " --hide-scrollbars --window-size=1280,2400 --screenshot='" +
-                           png.string() + "' '" + page + "' >/dev/null 2>&1")
-                              .c_str()),
-              0);
-    std::ifstream in(png, std::ios::binary);
-    char sig[8] = {};
-    in.read(sig, 8);
-    EXPECT_EQ(std::string(sig + 1, 3), "PNG");
-    EXPECT_GT(std::filesystem::file_size(png), 10000u);
+    check_in_browser(out, json::parse(slurp(out / "report.json")));
   }
+}
+
+TEST(CliStudy, DemoPagePassesTheBrowserCheck) {
+  // quell demo: the three studies on one page; every plot and table of its manifest (and of
+  // demo.json, which lists the same) is in the DOM.
+  const auto out = temp_dir() / "demo-browser";
+  const CliRun r = quell("demo --out '" + out.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json m = json::parse(slurp(out / "report.json"));
+  const json d = json::parse(slurp(out / "demo.json"));
+  EXPECT_EQ(d["plots"], m["plots"]);
+  EXPECT_EQ(d["tables"], m["tables"]);
+  for (const char* id :
+       {"circle-plot-envelope-vs-cycles", "square-plot-mean-vs-freq",
+        "scan-plot-scan_rms-vs-cycles", "circle-plot-fig58", "square-plot-tracking-error"})
+    EXPECT_NE(std::find(m["plots"].begin(), m["plots"].end(), id), m["plots"].end()) << id;
+  for (const char* id : {"square-table-ei-vs-zvd-split", "findings-ei-vs-zvd-split",
+                         "circle-table-iso230-4", "scan-table-scan-lines"})
+    EXPECT_NE(std::find(m["tables"].begin(), m["tables"].end(), id), m["tables"].end()) << id;
+  check_in_browser(out, m);
 }

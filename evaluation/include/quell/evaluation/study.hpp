@@ -227,7 +227,8 @@ Expected<StudyResult> run_study_case(const StudyCase& study);
 /// |response(t) - planned(t - delay)| whose max and RMS are result.tracking.
 std::vector<double> tracking_errors(const StudyResult& result);
 
-/// The embedded default of `quell demo`'s table: unit circle and unit square, f1 = 1 Hz,
+/// Twelve reference cases (the earlier `quell demo` table; quell demo now runs the sweeps of
+/// quell study): unit circle and unit square, f1 = 1 Hz,
 /// r in {1, 1.5}, zeta = 0.05, 10 cycles per shape, unshaped vs ZVD vs EI (V = 5%), per-axis
 /// shapers aligned on their centroids, spring-damper modes, 1 kHz servo rate.
 std::vector<StudyCase> demo_cases();
