@@ -34,7 +34,12 @@ double TimedPath::arc_length_at(double t_s) const {
   const TimedMove& m = move_at(moves_, t_s);
   const double local = t_s - m.t_start_s;
   double s = 0.0;
-  if (m.ramp) {
+  if (m.jerk) {
+    const double tl = std::min(local, m.duration_s);
+    const JerkPiece& p = *m.jerk;
+    s = std::clamp(tl * (p.v0_m_s + tl * (0.5 * p.a0_m_s2 + tl * p.jerk_m_s3 / 6.0)), 0.0,
+                   m.length_m);
+  } else if (m.ramp) {
     const double tl = std::min(local, m.duration_s);
     s = std::clamp(m.ramp->v0_m_s * tl + 0.5 * m.ramp->a_m_s2 * tl * tl, 0.0, m.length_m);
   } else if (m.profile) {
@@ -49,6 +54,10 @@ double TimedPath::speed_at(double t_s) const {
   if (!(t_s >= 0.0) || t_s >= duration_s()) return 0.0;
   const TimedMove& m = move_at(moves_, t_s);
   const double local = t_s - m.t_start_s;
+  if (m.jerk) {
+    const double tl = std::min(local, m.duration_s);
+    return m.jerk->v0_m_s + tl * (m.jerk->a0_m_s2 + 0.5 * tl * m.jerk->jerk_m_s3);
+  }
   if (m.ramp) return m.ramp->v0_m_s + m.ramp->a_m_s2 * std::min(local, m.duration_s);
   if (m.profile) return m.profile->at(local).velocity_m_s;
   return local < m.duration_s ? m.length_m / m.duration_s : 0.0;
@@ -65,8 +74,8 @@ TimedPath time_path(const geometry::Path& path, const TimingOptions& options) {
   std::vector<TimedMove> moves;
   if (const auto* cs = std::get_if<ConstantSpeed>(&options.law)) {
     require_positive(kWhere, "speed_m_s", cs->speed_m_s, "m/s");
-    moves.push_back(
-        {0.0, path.length_m(), 0.0, path.length_m() / cs->speed_m_s, std::nullopt, std::nullopt});
+    moves.push_back({0.0, path.length_m(), 0.0, path.length_m() / cs->speed_m_s, std::nullopt,
+                     std::nullopt, std::nullopt});
     return TimedPath(path, std::move(moves));
   }
   const auto& pr = std::get<Profiled>(options.law);
@@ -80,7 +89,7 @@ TimedPath time_path(const geometry::Path& path, const TimingOptions& options) {
     const double len = breaks[b + 1] - breaks[b];
     if (!(len > 0.0)) continue;
     profiles::MoveProfile p = profiles::MoveProfile::make(pr.kind, len, pr.limits);
-    moves.push_back({breaks[b], len, t, p.duration_s(), p, std::nullopt});
+    moves.push_back({breaks[b], len, t, p.duration_s(), p, std::nullopt, std::nullopt});
     t += p.duration_s();
   }
   return TimedPath(path, std::move(moves));
@@ -88,40 +97,145 @@ TimedPath time_path(const geometry::Path& path, const TimingOptions& options) {
 
 namespace {
 
-// Speed and tangential-acceleration limits of one segment under the per-axis limits.
+// Speed, tangential-acceleration and tangential-jerk limits of one segment under the per-axis
+// limits (jerk: infinity without jerk limits).
 struct SegmentLimits {
   double v_m_s;
   double a_m_s2;
+  double j_m_s3;
 };
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 SegmentLimits segment_limits(const geometry::Segment& seg, double feed_m_s,
                              const std::vector<AxisLimits>& axes) {
-  double a_min = std::numeric_limits<double>::infinity();
-  double v_min = std::numeric_limits<double>::infinity();
+  double a_min = kInf, v_min = kInf, j_min = kInf;
   for (const AxisLimits& ax : axes) {
     a_min = std::min(a_min, ax.a_max_m_s2);
     v_min = std::min(v_min, ax.v_max_m_s);
+    if (ax.j_max_m_s3) j_min = std::min(j_min, *ax.j_max_m_s3);
   }
   if (seg.is_arc()) {
     // Tangential and centripetal parts each a / sqrt 2: the vector's norm stays <= a.
     const double a_part = a_min / std::sqrt(2.0);
-    return {std::min({feed_m_s, v_min, std::sqrt(a_part * seg.as_arc().radius_m)}), a_part};
+    const double r = seg.as_arc().radius_m;
+    const double v = std::min({feed_m_s, v_min, std::sqrt(a_part * r)});
+    if (j_min == kInf) return {v, a_part, kInf};
+    // Jerk (j_t - v^3 / R^2) T + (3 v a_t / R) N: |j_t|, v^3 / R^2 and 3 v a_t / R each
+    // <= j / sqrt 5, so the norm is <= sqrt(2^2 + 1) j / sqrt 5 = j.
+    const double j_part = j_min / std::sqrt(5.0);
+    const double v_j = std::min(v, std::cbrt(j_part * r * r));
+    return {v_j, std::min(a_part, j_part * r / (3.0 * v_j)), j_part};
   }
   const geometry::Point u = seg.start_tangent();
-  double v = feed_m_s, a = std::numeric_limits<double>::infinity();
+  double v = feed_m_s, a = kInf, j = kInf;
   for (std::size_t i = 0; i < axes.size(); ++i) {
     const double c = std::abs(u[static_cast<Eigen::Index>(i)]);
     if (c > 0.0) {
       v = std::min(v, axes[i].v_max_m_s / c);
       a = std::min(a, axes[i].a_max_m_s2 / c);
+      if (axes[i].j_max_m_s3) j = std::min(j, *axes[i].j_max_m_s3 / c);
     }
   }
-  return {v, a};
+  return {v, a, j};
 }
 
+// Signed curvature of a segment, 1/m (0 on lines, +-1/R on arcs by the sweep's sense).
+double curvature_per_m(const geometry::Segment& seg) {
+  if (!seg.is_arc()) return 0.0;
+  const geometry::Arc& a = seg.as_arc();
+  return (a.sweep_rad > 0.0 ? 1.0 : -1.0) / a.radius_m;
+}
+
+// The quickest change of speed by dv >= 0 from zero to zero acceleration under a and j (j may
+// be infinite: a trapezoid's ramp): jerk +j for t_jerk, constant a_peak for t_const, jerk -j
+// for t_jerk.
+struct SpeedChange {
+  double a_peak_m_s2;
+  double t_jerk_s;
+  double t_const_s;
+  [[nodiscard]] double duration_s() const { return 2.0 * t_jerk_s + t_const_s; }
+};
+
+SpeedChange speed_change(double dv, double a, double j) {
+  if (!(dv > 0.0)) return {0.0, 0.0, 0.0};
+  if (dv * j <= a * a) {  // a is not reached: a triangle of acceleration
+    const double tj = std::sqrt(dv / j);
+    return {j * tj, tj, 0.0};
+  }
+  const double tj = a / j;  // 0 for an infinite j
+  return {a, tj, std::max(0.0, dv / a - tj)};
+}
+
+// The velocity of an S-curve is point-symmetric about its middle, so the length is the mean
+// speed times the duration.
+double change_length(double v0, double v1, double a, double j) {
+  return 0.5 * (v0 + v1) * speed_change(std::abs(v1 - v0), a, j).duration_s();
+}
+
+double reachable(double v0, double len, double a, double j) {
+  if (j == kInf) return std::sqrt(v0 * v0 + 2.0 * a * len);
+  if (!(len > 0.0)) return v0;
+  const double dv_a = a * a / j;  // the change at which a is just reached
+  if (len <= (2.0 * v0 + dv_a) * a / j) {
+    // len = (2 v0 + dv) sqrt(dv / j): with x = sqrt(dv), x^3 + p x + q = 0, p = 2 v0 >= 0,
+    // q = -len sqrt(j) < 0, one real root. Cardano's x = w - p / (3 w) cancels when p is large;
+    // x = (w^3 + z^3) / (w^2 - w z + z^2) with z = -p / (3 w) has only positive terms.
+    const double p = 2.0 * v0, q = -len * std::sqrt(j);
+    const double w = std::cbrt(-0.5 * q + std::sqrt(0.25 * q * q + p * p * p / 27.0));
+    const double z = p / (3.0 * w);
+    const double x = -q / (w * w + w * z + z * z);
+    return v0 + x * x;
+  }
+  // 2 len = (2 v0 + dv)(dv / a + a / j): dv^2 + B dv + C = 0 with C < 0 (stable root).
+  const double b = 2.0 * v0 + dv_a;
+  const double c = 2.0 * v0 * dv_a - 2.0 * a * len;
+  return v0 + -2.0 * c / (b + std::sqrt(b * b - 4.0 * c));
+}
+
+void check_speed_inputs(const char* where, double a, std::optional<double> j) {
+  require_positive(where, "a_max_m_s2", a, "m/s^2");
+  if (j) require_positive(where, "jerk_m_s3", *j, "m/s^3");
+}
+
+// Appends moves covering [s, s + length] from time t on; skips empty ones.
+struct MoveSink {
+  std::vector<TimedMove>& moves;
+  double& t;
+  double s;
+  void ramp(double length, double v0, double acc, double duration) {
+    if (!(length > 0.0) || !(duration > 0.0)) return;
+    moves.push_back({s, length, t, duration, std::nullopt, Ramp{v0, acc}, std::nullopt});
+    s += length;
+    t += duration;
+  }
+  // One constant-jerk piece from speed v and acceleration acc; leaves them at its end.
+  void piece(double duration, double& v, double& acc, double jerk) {
+    if (!(duration > 0.0)) return;
+    const double len = duration * (v + duration * (0.5 * acc + duration * jerk / 6.0));
+    if (len > 0.0) {
+      moves.push_back({s, len, t, duration, std::nullopt, std::nullopt, JerkPiece{v, acc, jerk}});
+      s += len;
+      t += duration;
+    }
+    v += duration * (acc + 0.5 * duration * jerk);
+    acc += duration * jerk;
+  }
+  // The S-curve from v_from to v_to (three pieces).
+  void change(double v_from, double v_to, double a, double j) {
+    const SpeedChange c = speed_change(std::abs(v_to - v_from), a, j);
+    const double sign = v_to >= v_from ? 1.0 : -1.0;
+    double v = v_from, acc = 0.0;
+    piece(c.t_jerk_s, v, acc, sign * j);
+    acc = sign * c.a_peak_m_s2;  // j t_jerk, up to rounding
+    piece(c.t_const_s, v, acc, 0.0);
+    piece(c.t_jerk_s, v, acc, -sign * j);
+  }
+};
+
 // Appends the trapezoid from v_start to v_end over one segment (cruise at v_cap) as ramps.
-void append_trapezoid(std::vector<TimedMove>& moves, double& t, double s0, double len,
-                      double v_start, double v_end, double v_cap, double a) {
+void append_trapezoid(MoveSink& out, double len, double v_start, double v_end, double v_cap,
+                      double a) {
   const double d_up = (v_cap * v_cap - v_start * v_start) / (2.0 * a);
   const double d_down = (v_cap * v_cap - v_end * v_end) / (2.0 * a);
   double v_peak = v_cap, d1 = d_up, d3 = d_down;
@@ -132,19 +246,60 @@ void append_trapezoid(std::vector<TimedMove>& moves, double& t, double s0, doubl
     d3 = len - d1;
   }
   const double d2 = std::max(0.0, len - d1 - d3);
-  double s = s0;
-  auto push = [&](double length, double v0, double acc, double duration) {
-    if (!(length > 0.0) || !(duration > 0.0)) return;
-    moves.push_back({s, length, t, duration, std::nullopt, Ramp{v0, acc}});
-    s += length;
-    t += duration;
+  out.ramp(d1, v_start, a, (v_peak - v_start) / a);
+  out.ramp(d2, v_peak, 0.0, d2 / v_peak);
+  out.ramp(len - d1 - d2, v_peak, -a, (v_peak - v_end) / a);
+}
+
+// Appends the jerk-limited profile from v_start to v_end over one segment: S-curve up to the
+// highest peak speed <= v_cap whose two changes fit in len, cruise, S-curve down.
+void append_s_curves(MoveSink& out, double len, double v_start, double v_end, double v_cap,
+                     double a, double j) {
+  auto needed = [&](double v_peak) {
+    return change_length(v_start, v_peak, a, j) + change_length(v_peak, v_end, a, j);
   };
-  push(d1, v_start, a, (v_peak - v_start) / a);
-  push(d2, v_peak, 0.0, d2 / v_peak);
-  push(len - d1 - d2, v_peak, -a, (v_peak - v_end) / a);
+  double v_peak = v_cap;
+  if (needed(v_cap) > len) {
+    // The needed length grows with the peak: bisect on [max(v_start, v_end), v_cap], keeping
+    // the lower end (its changes fit; the cruise takes the rest, about 1e-15 of len).
+    double lo = std::max(v_start, v_end), hi = v_cap;
+    for (int k = 0; k < 200 && hi - lo > 1e-15 * hi; ++k) {
+      const double mid = 0.5 * (lo + hi);
+      (needed(mid) > len ? hi : lo) = mid;
+    }
+    v_peak = lo;
+  }
+  const double s_end = out.s + len;
+  out.change(v_start, v_peak, a, j);
+  const double d2 = len - needed(v_peak);
+  if (d2 > 0.0 && v_peak > 0.0) {
+    double v = v_peak, acc = 0.0;
+    out.piece(d2 / v_peak, v, acc, 0.0);
+  }
+  out.change(v_peak, v_end, a, j);
+  out.s = s_end;  // the next segment starts at its own arc length, not at the rounded sum
 }
 
 }  // namespace
+
+double reachable_speed_m_s(double v0_m_s, double length_m, double a_max_m_s2,
+                           std::optional<double> jerk_m_s3) {
+  constexpr const char* kWhere = "planner::reachable_speed_m_s";
+  require_non_negative(kWhere, "v0_m_s", v0_m_s, "m/s");
+  require_non_negative(kWhere, "length_m", length_m, "m");
+  check_speed_inputs(kWhere, a_max_m_s2, jerk_m_s3);
+  return reachable(v0_m_s, length_m, a_max_m_s2, jerk_m_s3.value_or(kInf));
+}
+
+double speed_change_length_m(double v0_m_s, double v1_m_s, double a_max_m_s2,
+                             std::optional<double> jerk_m_s3) {
+  constexpr const char* kWhere = "planner::speed_change_length_m";
+  require_non_negative(kWhere, "v0_m_s", v0_m_s, "m/s");
+  require_non_negative(kWhere, "v1_m_s", v1_m_s, "m/s");
+  check_speed_inputs(kWhere, a_max_m_s2, jerk_m_s3);
+  if (!jerk_m_s3) return std::abs(v1_m_s * v1_m_s - v0_m_s * v0_m_s) / (2.0 * a_max_m_s2);
+  return change_length(v0_m_s, v1_m_s, a_max_m_s2, *jerk_m_s3);
+}
 
 TimedPath time_toolpath(const Toolpath& toolpath, const FeedTiming& options) {
   constexpr const char* kWhere = "planner::time_toolpath";
@@ -155,7 +310,13 @@ TimedPath time_toolpath(const Toolpath& toolpath, const FeedTiming& options) {
     const std::string ax = std::string("axes[") + (i == 0 ? "0] (x)" : "1] (y)");
     require_positive(kWhere, ax + ".v_max_m_s", options.axes[i].v_max_m_s, "m/s");
     require_positive(kWhere, ax + ".a_max_m_s2", options.axes[i].a_max_m_s2, "m/s^2");
+    if (options.axes[i].j_max_m_s3)
+      require_positive(kWhere, ax + ".j_max_m_s3", *options.axes[i].j_max_m_s3, "m/s^3");
   }
+  const bool jerk_limited = options.axes[0].j_max_m_s3.has_value();
+  if (options.axes[1].j_max_m_s3.has_value() != jerk_limited)
+    fail_input(kWhere, std::string("axes[") + (jerk_limited ? "1] (y)" : "0] (x)") +
+                           ".j_max_m_s3 is missing: give a jerk limit for both axes or for none");
   require_positive(kWhere, "rapid_speed_m_s", options.rapid_speed_m_s, "m/s");
   require_positive(kWhere, "junction_deviation_m", options.junction_deviation_m, "m");
   require_positive(kWhere, "blend_tolerance_m", options.blend_tolerance_m, "m");
@@ -188,6 +349,11 @@ TimedPath time_toolpath(const Toolpath& toolpath, const FeedTiming& options) {
     if (rest[j]) continue;
     double vj = std::min(lim[j - 1].v_m_s, lim[j].v_m_s);
     const double turn = path.turn_angle_rad(j);
+    if (jerk_limited && options.corners == CornerMode::kStop) {
+      // A step of curvature steps the centripetal acceleration: stop there to bound the jerk.
+      const double k0 = curvature_per_m(mv[j - 1].segment), k1 = curvature_per_m(mv[j].segment);
+      if (std::abs(k1 - k0) > 1e-9 * std::max(std::abs(k0), std::abs(k1))) vj = 0.0;
+    }
     if (std::abs(turn) > options.corner_tolerance_rad) {
       if (options.corners != CornerMode::kJunctionDeviation) {  // kStop, kBlend's leftovers
         vj = 0.0;
@@ -199,27 +365,32 @@ TimedPath time_toolpath(const Toolpath& toolpath, const FeedTiming& options) {
     }
     v[j] = vj;
   }
-  // Forward (reachable by accelerating) and backward (able to stop in time) passes.
+  // Forward (reachable by accelerating) and backward (able to stop in time) passes; with jerk
+  // limits over S-curves from and to zero acceleration at the joints.
   for (std::size_t j = 0; j < n; ++j)
     v[j + 1] =
-        std::min(v[j + 1], std::sqrt(v[j] * v[j] + 2.0 * lim[j].a_m_s2 * mv[j].segment.length_m()));
+        std::min(v[j + 1], reachable(v[j], mv[j].segment.length_m(), lim[j].a_m_s2, lim[j].j_m_s3));
   for (std::size_t j = n; j-- > 0;)
-    v[j] = std::min(
-        v[j], std::sqrt(v[j + 1] * v[j + 1] + 2.0 * lim[j].a_m_s2 * mv[j].segment.length_m()));
+    v[j] =
+        std::min(v[j], reachable(v[j + 1], mv[j].segment.length_m(), lim[j].a_m_s2, lim[j].j_m_s3));
   std::vector<TimedMove> moves;
   double t = 0.0;
+  auto wait = [&](double s, double duration) {
+    moves.push_back({s, 0.0, t, duration, std::nullopt, Ramp{0.0, 0.0}, std::nullopt});
+    t += duration;
+  };
   for (std::size_t j = 0; j < n; ++j) {
     const double s0 = path.segment_start_s_m(j);
-    if (dwell_s[j] > 0.0) {
-      moves.push_back({s0, 0.0, t, dwell_s[j], std::nullopt, Ramp{0.0, 0.0}});
-      t += dwell_s[j];
+    if (dwell_s[j] > 0.0) wait(s0, dwell_s[j]);
+    MoveSink sink{moves, t, s0};
+    const double len = mv[j].segment.length_m();
+    if (jerk_limited) {
+      append_s_curves(sink, len, v[j], v[j + 1], lim[j].v_m_s, lim[j].a_m_s2, lim[j].j_m_s3);
+    } else {
+      append_trapezoid(sink, len, v[j], v[j + 1], lim[j].v_m_s, lim[j].a_m_s2);
     }
-    append_trapezoid(moves, t, s0, mv[j].segment.length_m(), v[j], v[j + 1], lim[j].v_m_s,
-                     lim[j].a_m_s2);
   }
-  if (dwell_s[n] > 0.0) {
-    moves.push_back({path.length_m(), 0.0, t, dwell_s[n], std::nullopt, Ramp{0.0, 0.0}});
-  }
+  if (dwell_s[n] > 0.0) wait(path.length_m(), dwell_s[n]);
   return TimedPath(path, std::move(moves));
 }
 
@@ -234,6 +405,10 @@ std::vector<AxisPeak> peak_rates(const Trajectory& trajectory) {
       if (k > 0)
         out[a].a_m_s2 =
             std::max(out[a].a_m_s2, std::abs(x[k + 1] - 2.0 * x[k] + x[k - 1]) / (dt * dt));
+      if (k > 0 && k + 2 < x.size())
+        out[a].j_m_s3 =
+            std::max(out[a].j_m_s3,
+                     std::abs(x[k + 2] - 3.0 * x[k + 1] + 3.0 * x[k] - x[k - 1]) / (dt * dt * dt));
     }
   }
   return out;
@@ -267,7 +442,8 @@ void sample_into(const TimedPath& timed, double servo_rate_hz, double hold_s, Tr
   const auto& segs = path.segments();
   // Constant speed (one move without a profile): the arc length grows by v dt per sample.
   const bool rotate = arcs == ArcSampling::kRotation && timed.moves().size() == 1 &&
-                      !timed.moves().front().profile && !timed.moves().front().ramp;
+                      !timed.moves().front().profile && !timed.moves().front().ramp &&
+                      !timed.moves().front().jerk;
   const double step_s = rotate ? timed.speed_at(0.0) * dt : 0.0;
   // A cursor over the segments: the last i with start(i) <= s, as Path::locate finds it (s
   // never decreases with t), and the same local arc length, so the points equal point_at(s).
