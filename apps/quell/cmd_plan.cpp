@@ -75,8 +75,11 @@ geometry::Ring ring_mm(const Json& v, const std::string& at) {
 planner::AxisLimits axis_limits(const Json& machine, const std::string& axis) {
   const std::string at = "job.machine." + axis;
   if (!machine.contains(axis)) fail_input(kWhere, at + " is required");
-  check_keys(machine[axis], at, {"v_max_m_s", "a_max_m_s2"});
-  return {number(machine[axis], at, "v_max_m_s"), number(machine[axis], at, "a_max_m_s2")};
+  check_keys(machine[axis], at, {"v_max_m_s", "a_max_m_s2", "j_max_m_s3"});
+  planner::AxisLimits l{number(machine[axis], at, "v_max_m_s"),
+                        number(machine[axis], at, "a_max_m_s2"), std::nullopt};
+  if (machine[axis].contains("j_max_m_s3")) l.j_max_m_s3 = number(machine[axis], at, "j_max_m_s3");
+  return l;
 }
 
 shaping::ImpulseSequence axis_shaper(const Json& shapers, const std::string& axis, Json& report) {
@@ -373,21 +376,34 @@ int run_plan(const PlanArgs& a) {
     rapids += mv.kind == planner::MoveKind::kRapid ? 1 : 0;
   }
   const bool accel_checked = ft.corners != planner::CornerMode::kJunctionDeviation;
+  const bool jerk_limited = ft.axes[0].j_max_m_s3.has_value();
+  const bool jerk_checked = jerk_limited && ft.corners == planner::CornerMode::kStop;
   Json axes = Json::array();
-  bool v_ok = true, a_ok = true;
+  bool v_ok = true, a_ok = true, j_ok = true;
   constexpr double kTol = 1e-6;
+  // Third differences carry about 8 eps |x| / dt^3 of rounding (positions up to |x| m).
+  double x_abs = 1.0;
+  for (const auto& x : command.axes)
+    for (double xk : x) x_abs = std::max(x_abs, std::abs(xk));
+  const double j_rounding = 8 * 1.2e-16 * x_abs * rate * rate * rate;
   for (std::size_t i = 0; i < 2; ++i) {
     const bool vi = peak[i].v_m_s <= ft.axes[i].v_max_m_s * (1 + kTol);
     const bool ai = peak[i].a_m_s2 <= ft.axes[i].a_max_m_s2 * (1 + kTol);
+    const bool ji =
+        !jerk_limited || peak[i].j_m_s3 <= *ft.axes[i].j_max_m_s3 * (1 + kTol) + j_rounding;
     v_ok = v_ok && vi;
     a_ok = a_ok && ai;
+    j_ok = j_ok && ji;
     axes.push_back({{"axis", i == 0 ? "x" : "y"},
                     {"v_max_m_s", ft.axes[i].v_max_m_s},
                     {"a_max_m_s2", ft.axes[i].a_max_m_s2},
+                    {"j_max_m_s3", jerk_limited ? Json(*ft.axes[i].j_max_m_s3) : Json(nullptr)},
                     {"peak_v_m_s", peak[i].v_m_s},
                     {"peak_a_m_s2", peak[i].a_m_s2},
+                    {"peak_j_m_s3", peak[i].j_m_s3},
                     {"shaped_peak_v_m_s", shaped_peak[i].v_m_s},
                     {"shaped_peak_a_m_s2", shaped_peak[i].a_m_s2},
+                    {"shaped_peak_j_m_s3", shaped_peak[i].j_m_s3},
                     {"shaper", i == 0 ? sx : sy}});
   }
   Json summary = {
@@ -405,6 +421,12 @@ int run_plan(const PlanArgs& a) {
        {{"corners", corner_mode},
         {"junction_deviation_m", ft.junction_deviation_m},
         {"blend_tolerance_m", ft.blend_tolerance_m},
+        {"jerk_limited", jerk_limited},
+        {"jerk_note", jerk_limited
+                          ? "S-curve speed changes within j_max_m_s3; corners.mode stop also "
+                            "stops where the curvature steps"
+                          : "no j_max_m_s3: acceleration-limited (trapezoidal) timing, "
+                            "jerk not limited"},
         {"duration_s", timed.duration_s()},
         {"servo_rate_hz", rate},
         {"samples", command.size()},
@@ -418,7 +440,15 @@ int run_plan(const PlanArgs& a) {
         {"acceleration_note", accel_checked
                                   ? ""
                                   : "junction corners change the velocity's direction at once (not "
-                                    "bounded by design); use corners.mode stop or blend"}}},
+                                    "bounded by design); use corners.mode stop or blend"},
+        {"jerk_within", jerk_checked ? Json(j_ok) : Json(nullptr)},
+        {"jerk_note",
+         jerk_checked   ? "third differences; allowance 1e-6 relative + 8 eps max(1 m, max |x|) "
+                          "servo_rate_hz^3 for rounding"
+         : jerk_limited ? "junction corners and blend mode's line-arc joins step the velocity "
+                          "direction or the curvature: jerk not bounded there; use corners.mode "
+                          "stop"
+                        : "no jerk limit given"}}},
       {"files",
        {{"gcode", (dir / "toolpath.nc").string()},
         {"csv", (dir / "setpoints.csv").string()},

@@ -2,6 +2,7 @@
 // setpoints (read back from the CSV) stay within the machine's limits, the written G-code plans
 // again to the same toolpath, and bad jobs exit 2 (no solution: 1) with clear messages.
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -180,4 +181,53 @@ TEST(CliPlan, ToolThatDoesNotFitIsNoSolution) {
                          (temp_dir() / "plan-big").string() + "'");
   EXPECT_EQ(r.code, 1);
   EXPECT_THAT(r.err, HasSubstr("does not fit"));
+}
+
+// A stop-mode job with jerk limits: the summary reports them and the sampled jerk peaks, which
+// (and the third differences of the CSV's unshaped columns, computed here) stay within them;
+// the same job without j_max_m_s3 keeps the acceleration-limited timing and says so.
+TEST(CliPlan, JerkLimitedStopJobStaysWithinTheJerkLimits) {
+  json job = base_job();
+  job["machine"]["x"]["j_max_m_s3"] = 5.0;
+  job["machine"]["y"]["j_max_m_s3"] = 4.0;
+  const auto out = temp_dir() / "plan-jerk";
+  const CliRun r =
+      quell("plan '" + write_job("jerk.json", job) + "' --out '" + out.string() + "' --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json d = json::parse(r.out);
+  EXPECT_TRUE(d["timing"]["jerk_limited"].get<bool>());
+  EXPECT_TRUE(d["limits_check"]["jerk_within"].get<bool>());
+  const auto cols = read_csv((out / "setpoints.csv").string());
+  ASSERT_EQ(cols.size(), 5u);
+  const double dt = cols[0][1] - cols[0][0];
+  for (std::size_t axis = 0; axis < 2; ++axis) {
+    SCOPED_TRACE("axis " + std::to_string(axis));
+    const json& ax = d["axes"][axis];
+    const double jmax = ax["j_max_m_s3"].get<double>();
+    EXPECT_EQ(jmax, axis == 0 ? 5.0 : 4.0);
+    const double peak = ax["peak_j_m_s3"].get<double>();
+    // Positions of at most 0.05 m: rounding of a third difference ~ 8 * 1.1e-16 * 0.05 / dt^3
+    // = 4e-8 m/s^3 at 1 kHz; 1e-6 relative covers it.
+    EXPECT_LE(peak, jmax * (1 + 1e-6));
+    EXPECT_GT(peak, 0.95 * jmax);  // the limit is used
+    const auto& x = cols[3 + axis];
+    double pj = 0;
+    for (std::size_t k = 1; k + 2 < x.size(); ++k)
+      pj = std::max(pj, std::abs(x[k + 2] - 3 * x[k + 1] + 3 * x[k] - x[k - 1]) / (dt * dt * dt));
+    EXPECT_NEAR(pj, peak, 1e-6 * jmax);
+  }
+  job = base_job();
+  const CliRun plain = quell("plan '" + write_job("nojerk.json", job) + "' --out '" +
+                             (temp_dir() / "plan-nojerk").string() + "' --json");
+  ASSERT_EQ(plain.code, 0) << plain.err;
+  const json p = json::parse(plain.out);
+  EXPECT_FALSE(p["timing"]["jerk_limited"].get<bool>());
+  EXPECT_TRUE(p["axes"][0]["j_max_m_s3"].is_null());
+  EXPECT_TRUE(p["limits_check"]["jerk_within"].is_null());
+  EXPECT_LT(p["timing"]["duration_s"].get<double>(), d["timing"]["duration_s"].get<double>());
+
+  job["machine"]["y"]["j_max_m_s3"] = -1;
+  const CliRun bad = quell("plan '" + write_job("badjerk.json", job) + "'");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("axes[1] (y).j_max_m_s3 = -1 m/s^3 must be finite and > 0"));
 }
