@@ -1,6 +1,6 @@
 // Pocket toolpaths: 10 rings of a 500-vertex polygon (the target: <= 100 ms) against
 // the baseline of one ring of the same polygon, and time_toolpath on the planned pocket
-// against sampling it at 1 kHz.
+// against sampling it at 1 kHz, and with jerk limits against without.
 
 #include <cmath>
 #include <vector>
@@ -57,7 +57,7 @@ quell::planner::Toolpath pocket_toolpath() {
 
 quell::planner::FeedTiming limits() {
   quell::planner::FeedTiming f;
-  f.axes = {{0.25, 3.0}, {0.2, 2.0}};
+  f.axes = {{0.25, 3.0, std::nullopt}, {0.2, 2.0, std::nullopt}};
   f.rapid_speed_m_s = 0.25;
   return f;
 }
@@ -69,6 +69,21 @@ void BM_TimeToolpathPocket(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * static_cast<long>(t.moves().size()));
 }
 BENCHMARK(BM_TimeToolpathPocket)->Unit(benchmark::kMillisecond);
+
+// The same with jerk limits (S-curve speed changes, stop corners at curvature steps in kStop;
+// here the default junction corners): against the acceleration-limited timing above.
+void BM_TimeToolpathPocketJerk(benchmark::State& state) {
+  const auto t = pocket_toolpath();
+  auto f = limits();
+  f.axes[0].j_max_m_s3 = 60.0;
+  f.axes[1].j_max_m_s3 = 40.0;
+  for (auto _ : state) benchmark::DoNotOptimize(quell::planner::time_toolpath(t, f));
+  state.SetItemsProcessed(state.iterations() * static_cast<long>(t.moves().size()));
+  // The machining time with jerk limits over the one without (not a speed of the code).
+  state.counters["duration_ratio"] = quell::planner::time_toolpath(t, f).duration_s() /
+                                     quell::planner::time_toolpath(t, limits()).duration_s();
+}
+BENCHMARK(BM_TimeToolpathPocketJerk)->Unit(benchmark::kMillisecond);
 
 void BM_Baseline_SamplePocket1kHz(benchmark::State& state) {
   const auto timed = quell::planner::time_toolpath(pocket_toolpath(), limits());
@@ -134,5 +149,8 @@ const bool r1 = quell::bench::register_ratio(
 const bool r2 =
     quell::bench::register_ratio({"BM_TimeToolpathPocket", "BM_Baseline_SamplePocket1kHz",
                                   "timing a pocket vs sampling it at 1 kHz"});
+const bool r4 = quell::bench::register_ratio(
+    {"BM_TimeToolpathPocketJerk", "BM_TimeToolpathPocket",
+     "jerk-limited (S-curve) vs acceleration-limited timing of the pocket"});
 
 }  // namespace

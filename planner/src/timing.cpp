@@ -180,7 +180,8 @@ double reachable(double v0, double len, double a, double j) {
   if (len <= (2.0 * v0 + dv_a) * a / j) {
     // len = (2 v0 + dv) sqrt(dv / j): with x = sqrt(dv), x^3 + p x + q = 0, p = 2 v0 >= 0,
     // q = -len sqrt(j) < 0, one real root. Cardano's x = w - p / (3 w) cancels when p is large;
-    // x = (w^3 + z^3) / (w^2 - w z + z^2) with z = -p / (3 w) has only positive terms.
+    // with y = -p / (3 w), x = w + y = (w^3 + y^3) / (w^2 - w y + y^2) = -q / (w^2 + w z + z^2),
+    // z = -y > 0, has only positive terms.
     const double p = 2.0 * v0, q = -len * std::sqrt(j);
     const double w = std::cbrt(-0.5 * q + std::sqrt(0.25 * q * q + p * p * p / 27.0));
     const double z = p / (3.0 * w);
@@ -193,7 +194,12 @@ double reachable(double v0, double len, double a, double j) {
   return v0 + -2.0 * c / (b + std::sqrt(b * b - 4.0 * c));
 }
 
-void check_speed_inputs(const char* where, double a, std::optional<double> j) {
+// Validates the inputs of reachable_speed_m_s and speed_change_length_m: v0 and a second
+// quantity (a length or a speed) finite and >= 0, the limits finite and > 0.
+void check_speed_inputs(const char* where, double v0, const char* name, double value,
+                        const char* unit, double a, std::optional<double> j) {
+  require_non_negative(where, "v0_m_s", v0, "m/s");
+  require_non_negative(where, name, value, unit);
   require_positive(where, "a_max_m_s2", a, "m/s^2");
   if (j) require_positive(where, "jerk_m_s3", *j, "m/s^3");
 }
@@ -284,19 +290,15 @@ void append_s_curves(MoveSink& out, double len, double v_start, double v_end, do
 
 double reachable_speed_m_s(double v0_m_s, double length_m, double a_max_m_s2,
                            std::optional<double> jerk_m_s3) {
-  constexpr const char* kWhere = "planner::reachable_speed_m_s";
-  require_non_negative(kWhere, "v0_m_s", v0_m_s, "m/s");
-  require_non_negative(kWhere, "length_m", length_m, "m");
-  check_speed_inputs(kWhere, a_max_m_s2, jerk_m_s3);
+  check_speed_inputs("planner::reachable_speed_m_s", v0_m_s, "length_m", length_m, "m", a_max_m_s2,
+                     jerk_m_s3);
   return reachable(v0_m_s, length_m, a_max_m_s2, jerk_m_s3.value_or(kInf));
 }
 
 double speed_change_length_m(double v0_m_s, double v1_m_s, double a_max_m_s2,
                              std::optional<double> jerk_m_s3) {
-  constexpr const char* kWhere = "planner::speed_change_length_m";
-  require_non_negative(kWhere, "v0_m_s", v0_m_s, "m/s");
-  require_non_negative(kWhere, "v1_m_s", v1_m_s, "m/s");
-  check_speed_inputs(kWhere, a_max_m_s2, jerk_m_s3);
+  check_speed_inputs("planner::speed_change_length_m", v0_m_s, "v1_m_s", v1_m_s, "m/s", a_max_m_s2,
+                     jerk_m_s3);
   if (!jerk_m_s3) return std::abs(v1_m_s * v1_m_s - v0_m_s * v0_m_s) / (2.0 * a_max_m_s2);
   return change_length(v0_m_s, v1_m_s, a_max_m_s2, *jerk_m_s3);
 }
