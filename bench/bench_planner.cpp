@@ -221,7 +221,7 @@ const bool r7 =
 const bool r2 =
     quell::bench::register_ratio({"BM_TimeToolpathPocket", "BM_Baseline_SamplePocket1kHz",
                                   "timing a pocket vs sampling it at 1 kHz"});
-const bool r4 = quell::bench::register_ratio(
+const bool r8 = quell::bench::register_ratio(
     {"BM_TimeToolpathPocketJerk", "BM_TimeToolpathPocket",
      "jerk-limited (S-curve) vs acceleration-limited timing of the pocket"});
 
