@@ -335,8 +335,8 @@ TEST(CliPlan, JerkLimitedStopJobStaysWithinTheJerkLimits) {
   job["machine"]["x"]["j_max_m_s3"] = 5.0;
   job["machine"]["y"]["j_max_m_s3"] = 4.0;
   const auto out = temp_dir() / "plan-jerk";
-  const CliRun r =
-      quell("plan '" + write_job("jerk.json", job) + "' --out '" + out.string() + "' --json");
+  const CliRun r = quell_test::quell("plan '" + write_job("jerk.json", job) + "' --out '" +
+                                     out.string() + "' --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const json d = json::parse(r.out);
   EXPECT_TRUE(d["timing"]["jerk_limited"].get<bool>());
@@ -361,8 +361,8 @@ TEST(CliPlan, JerkLimitedStopJobStaysWithinTheJerkLimits) {
     EXPECT_NEAR(pj, peak, 1e-6 * jmax);
   }
   job = base_job();
-  const CliRun plain = quell("plan '" + write_job("nojerk.json", job) + "' --out '" +
-                             (temp_dir() / "plan-nojerk").string() + "' --json");
+  const CliRun plain = quell_test::quell("plan '" + write_job("nojerk.json", job) + "' --out '" +
+                                         (temp_dir() / "plan-nojerk").string() + "' --json");
   ASSERT_EQ(plain.code, 0) << plain.err;
   const json p = json::parse(plain.out);
   EXPECT_FALSE(p["timing"]["jerk_limited"].get<bool>());
@@ -371,7 +371,7 @@ TEST(CliPlan, JerkLimitedStopJobStaysWithinTheJerkLimits) {
   EXPECT_LT(p["timing"]["duration_s"].get<double>(), d["timing"]["duration_s"].get<double>());
 
   job["machine"]["y"]["j_max_m_s3"] = -1;
-  const CliRun bad = quell("plan '" + write_job("badjerk.json", job) + "'");
+  const CliRun bad = quell_test::quell("plan '" + write_job("badjerk.json", job) + "'");
   EXPECT_EQ(bad.code, 2);
   EXPECT_THAT(bad.err, HasSubstr("axes[1] (y).j_max_m_s3 = -1 m/s^3 must be finite and > 0"));
 }
