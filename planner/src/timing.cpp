@@ -376,6 +376,9 @@ TimedPath time_toolpath(const Toolpath& toolpath, const FeedTiming& options) {
     v[j] =
         std::min(v[j], reachable(v[j + 1], mv[j].segment.length_m(), lim[j].a_m_s2, lim[j].j_m_s3));
   std::vector<TimedMove> moves;
+  // At most 3 moves per segment (7 with jerk: two S-curves of 3 pieces and a cruise) and one
+  // per dwell: reserve once, TimedMove is large (it holds an optional MoveProfile).
+  moves.reserve((jerk_limited ? 7 : 3) * n + tp.dwells().size() + 1);
   double t = 0.0;
   auto wait = [&](double s, double duration) {
     moves.push_back({s, 0.0, t, duration, std::nullopt, Ramp{0.0, 0.0}, std::nullopt});
