@@ -309,24 +309,33 @@ std::optional<Eigen::VectorXd> least_squares_qp(const Evaluator& ev) {
   return std::nullopt;
 }
 
+// The checks solve_constrained and solve_min_length_active share: a design frequency and
+// damping, free amplitudes, at least two impulses, and valid vibration limits (named `field`).
+void check_free_amplitude_problem(const char* where, double frequency_hz, double zeta,
+                                  const SquareProblem& eqp,
+                                  const std::vector<VibrationLimit>& limits,
+                                  const std::string& field) {
+  require_positive(where, "frequency_hz", frequency_hz, "Hz");
+  require_damping(where, "zeta", zeta);
+  if (!eqp.fixed_amplitudes.empty())
+    fail_input(where, "equalities.fixed_amplitudes must be empty (amplitudes are free)");
+  if (eqp.impulses < 2)
+    fail_input(where, "impulses = " + std::to_string(eqp.impulses) + " must be >= 2");
+  for (const VibrationLimit& l : limits) {
+    require_positive(where, field + ".ratio", l.ratio);
+    require_damping(where, field + ".zeta", l.zeta);
+    require_positive(where, field + ".level", l.level);
+  }
+}
+
 }  // namespace
 
 Expected<ConstrainedSolution> solve_constrained(const ConstrainedProblem& problem,
                                                 double frequency_hz, double zeta,
                                                 const SquareState& start) {
   constexpr const char* kWhere = "shaping::solve_constrained";
-  require_positive(kWhere, "frequency_hz", frequency_hz, "Hz");
-  require_damping(kWhere, "zeta", zeta);
   const SquareProblem& eqp = problem.equalities;
-  if (!eqp.fixed_amplitudes.empty())
-    fail_input(kWhere, "equalities.fixed_amplitudes must be empty (amplitudes are free)");
-  if (eqp.impulses < 2)
-    fail_input(kWhere, "impulses = " + std::to_string(eqp.impulses) + " must be >= 2");
-  for (const VibrationLimit& l : problem.limits) {
-    require_positive(kWhere, "limits.ratio", l.ratio);
-    require_damping(kWhere, "limits.zeta", l.zeta);
-    require_positive(kWhere, "limits.level", l.level);
-  }
+  check_free_amplitude_problem(kWhere, frequency_hz, zeta, eqp, problem.limits, "limits");
   if (problem.peak) require_positive(kWhere, "peak", *problem.peak);
   if (problem.objective == Objective::kLeastSquares && problem.samples.empty())
     fail_input(kWhere, "samples is empty; least squares needs at least one sample frequency");
@@ -473,18 +482,8 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
                                                     double frequency_hz, double zeta,
                                                     const SquareState& start) {
   constexpr const char* kWhere = "shaping::solve_min_length_active";
-  require_positive(kWhere, "frequency_hz", frequency_hz, "Hz");
-  require_damping(kWhere, "zeta", zeta);
   const SquareProblem& eqp = problem.equalities;
-  if (!eqp.fixed_amplitudes.empty())
-    fail_input(kWhere, "equalities.fixed_amplitudes must be empty (amplitudes are free)");
-  if (eqp.impulses < 2)
-    fail_input(kWhere, "impulses = " + std::to_string(eqp.impulses) + " must be >= 2");
-  for (const VibrationLimit& l : problem.at_level) {
-    require_positive(kWhere, "at_level.ratio", l.ratio);
-    require_damping(kWhere, "at_level.zeta", l.zeta);
-    require_positive(kWhere, "at_level.level", l.level);
-  }
+  check_free_amplitude_problem(kWhere, frequency_hz, zeta, eqp, problem.at_level, "at_level");
   for (const ActivePartialSum& b : problem.partial_sums) {
     if (!(b.last + 1 < eqp.impulses))
       fail_input(kWhere, "partial_sums.last = " + std::to_string(b.last) + " must be < " +
