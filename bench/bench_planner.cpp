@@ -187,6 +187,13 @@ void BM_PathIndexClosestRandom10k(benchmark::State& state) {
 }
 BENCHMARK(BM_PathIndexClosestRandom10k)->Unit(benchmark::kMillisecond);
 
+// Building the index (grid, per-cell bounds and candidate lists) of the same path.
+void BM_PathIndexBuild10k(benchmark::State& state) {
+  const auto path = spiral10k();
+  for (auto _ : state) benchmark::DoNotOptimize(quell::geometry::PathIndex(path));
+}
+BENCHMARK(BM_PathIndexBuild10k)->Unit(benchmark::kMillisecond);
+
 void BM_Baseline_PathClosest10k(benchmark::State& state) {
   const auto path = spiral10k();
   const auto q = queries(path, 10000);
@@ -209,6 +216,10 @@ const bool r4 = quell::bench::register_ratio(
 const bool r5 = quell::bench::register_ratio(
     {"BM_PathIndexClosestRandom10k", "BM_Baseline_PathClosest10k",
      "grid nearest point (queries in random order) vs Path::closest (time per item)"});
+
+const bool r9 = quell::bench::register_ratio(
+    {"BM_PathIndexBuild10k", "BM_PathIndexClosestRandom10k",
+     "building the 10k-segment index vs answering 10k random queries with it"});
 
 const bool r1 = quell::bench::register_ratio(
     {"BM_Pocket500x10", "BM_Baseline_OneRing500", "10 pocket rings vs one ring (500 vertices)"});

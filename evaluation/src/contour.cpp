@@ -69,7 +69,31 @@ std::pair<std::size_t, std::size_t> window_range(const Trajectory& response, con
 std::vector<double> contour_errors(const Trajectory& response, const geometry::Path& path,
                                    const Window& window) {
   std::vector<double> out;
+  if (path.segments().size() > kIndexedSegments) {
+    check_xy("evaluation::contour_errors", response);
+    return contour_errors(response, geometry::PathIndex(path), window);
+  }
   contour_errors_into(response, path, window, out);
+  return out;
+}
+
+std::vector<double> contour_errors(const Trajectory& response, const geometry::PathIndex& index,
+                                   const Window& window) {
+  constexpr const char* kWhere = "evaluation::contour_errors";
+  check_xy(kWhere, response);
+  const auto [first, last] = window_range(response, window);
+  if (first == last) fail_input(kWhere, "no response sample lies inside the window");
+  std::vector<double> out(last - first);
+  const double* x = response.axes[0].data();
+  const double* y = response.axes[1].data();
+  std::size_t hint = 0;
+  for (std::size_t k = first; k < last; ++k) {
+    // The nearest distance, the same value Path::distance gives (both take the minimum of the
+    // segments' exact distances).
+    const geometry::PathProjection p = index.closest(geometry::Point(x[k], y[k]), hint);
+    out[k - first] = p.distance_m;
+    hint = p.segment;
+  }
   return out;
 }
 
@@ -113,8 +137,7 @@ ContourStats summarize_in_place(std::span<double> errors) {
 
 ContourStats contour_error(const Trajectory& response, const geometry::Path& path,
                            const Window& window) {
-  std::vector<double> errors;
-  contour_errors_into(response, path, window, errors);
+  std::vector<double> errors = contour_errors(response, path, window);
   return summarize_in_place(errors);
 }
 

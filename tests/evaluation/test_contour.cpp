@@ -48,6 +48,44 @@ Trajectory from_points(std::size_t n, double t0, double dt, F&& p) {
 
 // ---------------------------------------------------------------- contour errors
 
+// A path of more than kIndexedSegments segments goes through a PathIndex: the errors equal
+// the segment-by-segment ones (contour_errors_into, Path::distance) bit for bit, for a noisy
+// response along a 600-segment path of lines and arcs, also with a prebuilt index.
+TEST(ContourErrors, LongPathsAreIndexedWithIdenticalErrors) {
+  std::mt19937 rng(kSeed + 77);
+  geometry::PathBuilder b({0.0, 0.0});
+  for (int k = 0; k < 300; ++k) {
+    const double a = 0.3 * std::sin(0.05 * k);
+    const double side = k % 2 == 0 ? 1.0 : -1.0;
+    const Point along(std::cos(a), std::sin(a)), normal(-side * std::sin(a), side * std::cos(a));
+    b.line_to(b.current() + 0.002 * along);
+    const Point centre = b.current() + 0.003 * normal;
+    b.arc(centre, 0.4 * side);
+  }
+  const Path path = b.build();
+  ASSERT_GT(path.segments().size(), kIndexedSegments);
+  const std::size_t n = 3000;
+  const Trajectory response = from_points(n, 0.0, 1e-3, [&](std::size_t k) {
+    const Point on =
+        path.point_at(path.length_m() * static_cast<double>(k) / static_cast<double>(n));
+    const Point noise(uniform(rng, -2e-4, 2e-4), uniform(rng, -2e-4, 2e-4));
+    return Point(on + noise);
+  });
+  std::vector<double> direct;
+  contour_errors_into(response, path, {}, direct);
+  const std::vector<double> indexed = contour_errors(response, path);
+  const std::vector<double> prebuilt = contour_errors(response, geometry::PathIndex(path));
+  ASSERT_EQ(indexed.size(), n);
+  double largest = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    ASSERT_EQ(indexed[k], direct[k]) << "sample " << k;
+    ASSERT_EQ(prebuilt[k], direct[k]) << "sample " << k;
+    largest = std::max(largest, direct[k]);
+  }
+  EXPECT_GT(largest, 1e-5);  // the noise is seen
+  EXPECT_EQ(contour_error(response, path).max_m, largest);
+}
+
 TEST(ContourErrors, ResponseOnThePathButLaggingHasNoContourError) {
   // Contour error is distance to the nearest path point, not time-synchronised tracking error:
   // the path traced at 0.6x the speed lags far behind yet lies on the path.

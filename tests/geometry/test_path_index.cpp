@@ -97,6 +97,60 @@ TEST(PathIndex, HintedQueriesEqualBruteForce) {
   }
 }
 
+// A dense spiral of 2000 short lines and arcs (the contour-error case): queries near it read
+// their cell's candidate list (the fast path), and every answer equals brute force, also for
+// points exactly on cell borders and corners and for the hinted query.
+TEST(PathIndex, CandidateListsAnswerNearQueriesExactly) {
+  constexpr std::uint32_t kSeed = 880123;
+  PathBuilder b({0.01, 0.0});
+  for (int k = 0; k < 1000; ++k) {
+    const double a = 0.05 * k;
+    const double r = 0.01 + 0.00005 * k;
+    b.line_to(b.current() + 0.0004 * Point(-std::sin(a), std::cos(a)));
+    b.arc(b.current() - 0.5 * r * Point(std::cos(a), std::sin(a)), 0.02);
+  }
+  const Path path = b.build();
+  std::mt19937 rng(kSeed);
+  for (const double cell : {0.5, 1.0, 2.0, 4.0}) {
+    SCOPED_TRACE(quell_test::trace("candidate lists", kSeed, static_cast<int>(cell * 10)));
+    const PathIndex index(path, cell);
+    int from_list = 0, queries = 0;
+    std::size_t hint = 0;
+    for (int q = 0; q < 2000; ++q) {
+      Point p = path.point_at(uniform(rng, 0, path.length_m())) +
+                Point(uniform(rng, -5e-4, 5e-4), uniform(rng, -5e-4, 5e-4));
+      if (q % 4 == 1) {  // snapped onto a cell border, q % 8 == 1 onto a corner
+        const Point g = (p - index.origin()) / index.cell_m();
+        p.x() = index.origin().x() + std::round(g.x()) * index.cell_m();
+        if (q % 8 == 1) p.y() = index.origin().y() + std::round(g.y()) * index.cell_m();
+      }
+      ++queries;
+      from_list += index.answers_from_list(p) ? 1 : 0;
+      const PathProjection want = path.closest(p);
+      for (const PathProjection& got : {index.closest(p), index.closest(p, hint)}) {
+        ASSERT_EQ(got.segment, want.segment) << "query " << q;
+        ASSERT_EQ(got.s_m, want.s_m);
+        ASSERT_EQ(got.distance_m, want.distance_m);
+        ASSERT_EQ(got.point, want.point);
+      }
+      hint = want.segment;
+    }
+    // Within 0.7 mm of the path nearly every query takes the list (the fast path).
+    EXPECT_GE(from_list, queries * 95 / 100) << "cell " << cell;
+  }
+  // Far outside the grid: the ring search, still exact.
+  const PathIndex index(path);
+  const Point far(1.0, -2.0);
+  EXPECT_FALSE(index.answers_from_list(far));
+  EXPECT_EQ(index.closest(far).segment, path.closest(far).segment);
+  for (const std::size_t hint : {std::size_t{0}, std::size_t{700}, path.segments().size()}) {
+    const PathProjection got = index.closest(far, hint), want = path.closest(far);
+    EXPECT_EQ(got.segment, want.segment);
+    EXPECT_EQ(got.s_m, want.s_m);
+    EXPECT_EQ(got.distance_m, want.distance_m);
+  }
+}
+
 TEST(PathIndex, SingleSegmentAndDegenerateBoxes) {
   const Path line = PathBuilder({0, 0}).line_to({1, 0}).build();  // zero-height box
   const PathIndex index(line);

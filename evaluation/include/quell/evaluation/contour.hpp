@@ -13,6 +13,7 @@
 
 #include "quell/core/signal.hpp"
 #include "quell/geometry/path.hpp"
+#include "quell/geometry/path_index.hpp"
 
 namespace quell::evaluation {
 
@@ -35,9 +36,18 @@ struct ContourStats {
 };
 
 /// Per-sample contour error (m) of the first two axes of `response` against `path`, for the
-/// samples inside `window` (in time order). Throws std::invalid_argument for a response with
-/// fewer than 2 axes, an invalid response, or an empty window.
+/// samples inside `window` (in time order). A path of more than kIndexedSegments segments is
+/// queried through a geometry::PathIndex (hinted with the previous sample's segment) instead
+/// of segment by segment: the same errors, bit for bit. Throws std::invalid_argument for a
+/// response with fewer than 2 axes, an invalid response, or an empty window.
 std::vector<double> contour_errors(const Trajectory& response, const geometry::Path& path,
+                                   const Window& window = {});
+
+/// Paths longer than this (segments) are indexed by contour_errors() and contour_error().
+inline constexpr std::size_t kIndexedSegments = 32;
+
+/// contour_errors() against an index built once (many responses against one long path).
+std::vector<double> contour_errors(const Trajectory& response, const geometry::PathIndex& index,
                                    const Window& window = {});
 
 /// Statistics of contour_errors().
