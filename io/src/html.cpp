@@ -27,7 +27,8 @@ std::string escape_html(std::string_view s) {
         out += "&#39;";
         break;
       default:
-        out += c;
+        // XML 1.0 forbids control characters (and HTML parsers reject most): a space.
+        out += static_cast<unsigned char>(c) < 0x20 ? ' ' : c;
     }
   }
   return out;

@@ -11,6 +11,7 @@
 
 #include "quell/core/validate.hpp"
 #include "quell/io/file.hpp"
+#include "quell/io/html.hpp"
 
 namespace quell::io {
 namespace {
@@ -49,39 +50,6 @@ struct Point {
 
 // ---------------------------------------------------------------------------------------------
 // Text and numbers.
-
-/// XML-escapes text for element content and attribute values. Control characters, which XML
-/// 1.0 forbids, become spaces.
-std::string escape_xml(std::string_view s) {
-  std::string out;
-  out.reserve(s.size());
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&apos;";
-        break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          out += ' ';
-        } else {
-          out += c;
-        }
-    }
-  }
-  return out;
-}
 
 /// Number of code points of UTF-8 text (continuation bytes are not counted).
 std::size_t utf8_length(std::string_view s) {
@@ -611,7 +579,7 @@ std::vector<double> draw_reference_lines(std::string& out, const Frame& f,
     std::snprintf(buf, sizeof(buf), "%.4g", r * y_scale);
     append(out, {"<text x=\"", fmt_px(f.left + 5.0), "\" y=\"", fmt_px(py - 4.0), "\" font-size=\"",
                  fmt_px(kRefFont), "\" fill=\"", kReferenceColor,
-                 "\" stroke=\"white\" stroke-width=\"3\" paint-order=\"stroke\">", escape_xml(buf),
+                 "\" stroke=\"white\" stroke-width=\"3\" paint-order=\"stroke\">", escape_html(buf),
                  "</text>\n"});
   }
   out += "</g>\n";
@@ -624,7 +592,7 @@ void draw_series(std::string& out, const std::vector<Series>& series,
   for (std::size_t i = 0; i < series.size(); ++i) {
     const Series& s = series[i];
     const DrawnSeries& d = drawn[i];
-    const std::string color = escape_xml(d.color);
+    const std::string color = escape_html(d.color);
     append(out,
            {"<g class=\"series\" data-index=\"", std::to_string(i), "\" fill=\"none\" stroke=\"",
             color, "\" stroke-width=\"", fmt_px(s.width_px),
@@ -672,12 +640,12 @@ void draw_frame_and_tick_labels(std::string& out, const Frame& f) {
   const double x_baseline = f.bottom + kTickLength + kTickGap + 0.76 * kTickFont;
   for (std::size_t k = 0; k < f.x.values.size(); ++k)
     append(out, {"<text class=\"xtick\" x=\"", fmt_px(f.map(f.x.values[k], 0.0).x), "\" y=\"",
-                 fmt_px(x_baseline), "\" text-anchor=\"middle\">", escape_xml(f.x.labels[k]),
+                 fmt_px(x_baseline), "\" text-anchor=\"middle\">", escape_html(f.x.labels[k]),
                  "</text>\n"});
   for (std::size_t k = 0; k < f.y.values.size(); ++k)
     append(out, {"<text class=\"ytick\" x=\"", fmt_px(f.left - kTickLength - kTickGap), "\" y=\"",
                  fmt_px(f.map(0.0, f.y.values[k]).y + 0.36 * kTickFont), "\" text-anchor=\"end\">",
-                 escape_xml(f.y.labels[k]), "</text>\n"});
+                 escape_html(f.y.labels[k]), "</text>\n"});
   out += "</g>\n";
 }
 
@@ -694,20 +662,20 @@ void draw_labels(std::string& out, const Frame& f, const PlotOptions& o) {
     const double baseline = o.height_px - kPad - 0.24 * kLabelFont;
     append(out, {"<text class=\"xlabel\" x=\"", fmt_px(plot_cx), "\" y=\"", fmt_px(baseline),
                  "\" font-size=\"", fmt_px(kLabelFont), "\" text-anchor=\"middle\">",
-                 escape_xml(x_text), "</text>\n"});
+                 escape_html(x_text), "</text>\n"});
   }
   if (!y_text.empty()) {
     const double baseline = kPad + 0.76 * kLabelFont;  // rotated: glyphs rise to the left
     append(out, {"<text class=\"ylabel\" x=\"", fmt_px(baseline), "\" y=\"", fmt_px(plot_cy),
                  "\" font-size=\"", fmt_px(kLabelFont),
                  "\" text-anchor=\"middle\" transform=\"rotate(-90 ", fmt_px(baseline), " ",
-                 fmt_px(plot_cy), ")\">", escape_xml(y_text), "</text>\n"});
+                 fmt_px(plot_cy), ")\">", escape_html(y_text), "</text>\n"});
   }
   if (!o.title.empty())
     append(out,
            {"<text class=\"title\" x=\"", fmt_px(plot_cx), "\" y=\"",
             fmt_px(kPad + 0.8 * kTitleFont), "\" font-size=\"", fmt_px(kTitleFont),
-            "\" font-weight=\"bold\" text-anchor=\"middle\">", escape_xml(o.title), "</text>\n"});
+            "\" font-weight=\"bold\" text-anchor=\"middle\">", escape_html(o.title), "</text>\n"});
 }
 
 struct Box {
@@ -771,7 +739,7 @@ void draw_legend(std::string& out, const Frame& f, const std::vector<Series>& se
                "stroke-width=\"1\"/>\n"});
   for (std::size_t e = 0; e < entries.size(); ++e) {
     const Series& s = series[entries[e]];
-    const std::string color = escape_xml(drawn[entries[e]].color);
+    const std::string color = escape_html(drawn[entries[e]].color);
     const double cy = b.y + kInner + 7.0 + kRow * static_cast<double>(e);
     const double sx0 = b.x + kInner, sx1 = sx0 + kSample;
     append(out,
@@ -783,7 +751,7 @@ void draw_legend(std::string& out, const Frame& f, const std::vector<Series>& se
       append(out, {"<path stroke=\"none\" fill=\"", color, "\" d=\"",
                    circles_path({Point{0.5 * (sx0 + sx1), cy}}, marker_radius(s)), "\"/>\n"});
     append(out, {"<text x=\"", fmt_px(sx1 + 6.0), "\" y=\"", fmt_px(cy + 0.36 * kLegendFont), "\">",
-                 escape_xml(s.label), "</text>\n"});
+                 escape_html(s.label), "</text>\n"});
   }
   out += "</g>\n";
 }
@@ -857,7 +825,7 @@ std::string render_svg_plot(const std::vector<Series>& series, const PlotOptions
                "\" height=\"", h, "\" viewBox=\"0 0 ", w, " ", h,
                "\" font-family=\"DejaVu Sans, Helvetica, Arial, sans-serif\" fill=\"", kTextColor,
                "\">\n"});
-  if (!o.title.empty()) append(out, {"<title>", escape_xml(o.title), "</title>\n"});
+  if (!o.title.empty()) append(out, {"<title>", escape_html(o.title), "</title>\n"});
 
   // The clip region hugs the data area on sides with a given limit; on open sides (which the
   // data cannot pass) it leaves room for the ink of a curve that runs along the edge.

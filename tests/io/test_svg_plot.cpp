@@ -85,7 +85,9 @@ Document parse_xml(const std::string& s) {
         if (digits.empty() || digits.find_first_not_of(hex ? "0123456789abcdefABCDEF"
                                                            : "0123456789") != std::string::npos)
           return false;
-        out += '?';  // numeric references are not used by the renderer; accept, do not decode
+        // ASCII references decoded (the renderer writes &#39;), others accepted as '?'.
+        const long v = std::stol(digits, nullptr, hex ? 16 : 10);
+        out += v > 0 && v < 128 ? static_cast<char>(v) : '?';
       } else {
         return false;
       }
@@ -496,6 +498,14 @@ TEST(SvgPlot, LabelsAndTitleAreEscaped) {
   EXPECT_EQ(svg.find("<raw>"), std::string::npos);
   EXPECT_EQ(with_class(doc, "title")[0]->text, "x < y & \"z\"");
   EXPECT_EQ(with_class(doc, "xlabel")[0]->text, "t_s <raw>");
+  // Apostrophes are escaped and control characters (forbidden in XML 1.0) become spaces.
+  PlotOptions odd;
+  odd.title =
+      "it's\x01"
+      "done";
+  const std::string svg2 = render_svg_plot({line("a", {0, 1}, {0, 1})}, odd);
+  EXPECT_NE(svg2.find("it&#39;s done"), std::string::npos);
+  EXPECT_EQ(with_class(parse_ok(svg2), "title")[0]->text, "it's done");
   // An odd colour cannot break out of its attribute either.
   Series s = line("c", {0, 1}, {1, 0});
   s.color = "red\" onload=\"x";

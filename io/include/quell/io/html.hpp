@@ -10,7 +10,8 @@
 
 namespace quell::io {
 
-/// XML/HTML-escapes text (& < > " ').
+/// XML/HTML-escapes text for element content and attribute values (& < > " '); control
+/// characters become spaces. The SVG plots use it too.
 std::string escape_html(std::string_view text);
 
 class HtmlPage {
