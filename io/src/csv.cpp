@@ -170,14 +170,18 @@ std::string format_csv_text(const std::vector<std::string>& headers,
   std::string out;
   for (std::size_t c = 0; c < headers.size(); ++c) {
     if (headers[c].empty()) fail_input(kWhere, "header " + std::to_string(c) + " is empty");
-    out += (c ? "," : "") + cell(headers[c]);
+    if (c) out += ',';
+    out += cell(headers[c]);
   }
   out += '\n';
   for (std::size_t r = 0; r < rows.size(); ++r) {
     if (rows[r].size() != headers.size())
       fail_input(kWhere, "row " + std::to_string(r) + " has " + std::to_string(rows[r].size()) +
                              " cells for " + std::to_string(headers.size()) + " headers");
-    for (std::size_t c = 0; c < rows[r].size(); ++c) out += (c ? "," : "") + cell(rows[r][c]);
+    for (std::size_t c = 0; c < rows[r].size(); ++c) {
+      if (c) out += ',';
+      out += cell(rows[r][c]);
+    }
     out += '\n';
   }
   return out;
