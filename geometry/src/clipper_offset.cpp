@@ -33,10 +33,11 @@ ClipperLib::Path to_clipper(const Ring& ring) {
   return out;
 }
 
-// A closed Path of Lines through Clipper's vertices, oriented counter-clockwise (outer) or
+// Clipper's vertices in metres, duplicates dropped, oriented counter-clockwise (outer) or
 // clockwise (hole).
-Path to_path(const ClipperLib::Path& contour, bool hole) {
-  std::vector<Point> pts;
+ClipperLoop to_loop(const ClipperLib::Path& contour, bool hole) {
+  ClipperLoop loop{{}, hole};
+  std::vector<Point>& pts = loop.points;
   pts.reserve(contour.size());
   for (const ClipperLib::IntPoint& q : contour) {
     const Point p(static_cast<double>(q.X) * kClipperUnit_m,
@@ -45,19 +46,15 @@ Path to_path(const ClipperLib::Path& contour, bool hole) {
   }
   while (pts.size() > 1 && pts.back() == pts.front()) pts.pop_back();
   if ((signed_area_m2(pts) < 0.0) != hole) std::reverse(pts.begin(), pts.end());
-  std::vector<Segment> segs;
-  segs.reserve(pts.size());
-  for (std::size_t i = 0; i < pts.size(); ++i)
-    segs.emplace_back(Line{pts[i], pts[(i + 1) % pts.size()]}, kWhere);
-  return Path::from_segments(std::move(segs));
+  return loop;
 }
 
 // Outer boundaries, each followed by its holes, then the regions inside those holes.
-void collect(const ClipperLib::PolyNode& outer, std::vector<OffsetLoop>& out) {
+void collect(const ClipperLib::PolyNode& outer, std::vector<ClipperLoop>& out) {
   if (outer.Contour.size() < 3) return;
-  out.push_back({to_path(outer.Contour, false), false});
+  out.push_back(to_loop(outer.Contour, false));
   for (const ClipperLib::PolyNode* h : outer.Childs)
-    if (h->Contour.size() >= 3) out.push_back({to_path(h->Contour, true), true});
+    if (h->Contour.size() >= 3) out.push_back(to_loop(h->Contour, true));
   for (const ClipperLib::PolyNode* h : outer.Childs)
     for (const ClipperLib::PolyNode* inner : h->Childs) collect(*inner, out);
 }
@@ -72,8 +69,8 @@ void require_chord_tolerance(std::string_view where, std::string_view name, doub
                           " m (ten times Clipper's rounding)");
 }
 
-std::vector<OffsetLoop> clipper_offset_polygon(const Polygon& polygon, double distance_m,
-                                               double chord_tolerance_m) {
+std::vector<ClipperLoop> clipper_offset_loops(const Polygon& polygon, double distance_m,
+                                              double chord_tolerance_m) {
   require_chord_tolerance(kWhere, "chord_tolerance_m", chord_tolerance_m);
   ClipperLib::Paths rings;
   rings.push_back(to_clipper(polygon.outer()));
@@ -85,8 +82,22 @@ std::vector<OffsetLoop> clipper_offset_polygon(const Polygon& polygon, double di
   offset.AddPaths(rings, ClipperLib::jtRound, ClipperLib::etClosedPolygon);
   ClipperLib::PolyTree tree;
   offset.Execute(tree, distance_m / kClipperUnit_m);
-  std::vector<OffsetLoop> out;
+  std::vector<ClipperLoop> out;
   for (const ClipperLib::PolyNode* outer : tree.Childs) collect(*outer, out);
+  return out;
+}
+
+std::vector<OffsetLoop> clipper_offset_polygon(const Polygon& polygon, double distance_m,
+                                               double chord_tolerance_m) {
+  std::vector<OffsetLoop> out;
+  for (const ClipperLoop& loop : clipper_offset_loops(polygon, distance_m, chord_tolerance_m)) {
+    const std::vector<Point>& pts = loop.points;
+    std::vector<Segment> segs;
+    segs.reserve(pts.size());
+    for (std::size_t i = 0; i < pts.size(); ++i)
+      segs.emplace_back(Line{pts[i], pts[(i + 1) % pts.size()]}, kWhere);
+    out.push_back({Path::from_segments(std::move(segs)), loop.is_hole});
+  }
   return out;
 }
 

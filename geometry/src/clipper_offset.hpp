@@ -30,4 +30,16 @@ void require_chord_tolerance(std::string_view where, std::string_view name, doub
 std::vector<OffsetLoop> clipper_offset_polygon(const Polygon& polygon, double distance_m,
                                                double chord_tolerance_m);
 
+/// One loop of clipper_offset_polygon() as its vertices (m, rounded to 1 nm, no two
+/// consecutive ones equal, the closing edge implied), oriented as there.
+struct ClipperLoop {
+  std::vector<Point> points;
+  bool is_hole = false;
+};
+
+/// clipper_offset_polygon()'s loops as vertex rings (same order, orientation, preconditions
+/// and errors).
+std::vector<ClipperLoop> clipper_offset_loops(const Polygon& polygon, double distance_m,
+                                              double chord_tolerance_m);
+
 }  // namespace quell::geometry::detail

@@ -6,6 +6,7 @@
 #include <limits>
 #include <string>
 
+#include "arc_offset.hpp"
 #include "checks.hpp"
 #include "clipper_offset.hpp"
 
@@ -209,11 +210,14 @@ std::vector<std::vector<OffsetLoop>> pocket_toolpath(const Polygon& polygon,
   std::vector<std::vector<OffsetLoop>> rings;
   for (std::size_t k = 0; k < options.max_rings; ++k) {
     const double d = options.tool_radius_m + static_cast<double>(k) * options.stepover_m;
-    const bool arcs = options.rings == PocketRings::kAllArcs ||
-                      (k == 0 && options.rings == PocketRings::kArcFinishPolylineInner);
-    std::vector<OffsetLoop> ring =
-        arcs ? offset_polygon(polygon, -d, options.offset)
-             : detail::clipper_offset_polygon(polygon, -d, options.chord_tolerance_m);
+    std::vector<OffsetLoop> ring;
+    if (options.rings == PocketRings::kAllArcs ||
+        (k == 0 && options.rings == PocketRings::kCgalFinishPolylineInner))
+      ring = offset_polygon(polygon, -d, options.offset);
+    else if (k == 0 && options.rings == PocketRings::kArcFinishPolylineInner)
+      ring = detail::arc_offset_polygon(polygon, -d, options.chord_tolerance_m, options.offset);
+    else
+      ring = detail::clipper_offset_polygon(polygon, -d, options.chord_tolerance_m);
     if (ring.empty()) break;
     rings.push_back(std::move(ring));
   }

@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "../../geometry/src/arc_offset.hpp"
 #include "quell/core/units.hpp"
 #include "quell/geometry/polygon.hpp"
 #include "quell_test/message.hpp"
@@ -163,7 +164,8 @@ TEST(Offset, PocketRingsKeepTheirDistanceFromWallsAndIsland) {
   const Ring l_shape{{0, 0}, {0.1, 0}, {0.1, 0.04}, {0.04, 0.04}, {0.04, 0.1}, {0, 0.1}};
   const Polygon p = Polygon::make(l_shape, {square_ring(0.012, 0.012, 0.012, false)});
   for (const PocketRings method :
-       {PocketRings::kArcFinishPolylineInner, PocketRings::kAllArcs, PocketRings::kAllPolylines}) {
+       {PocketRings::kArcFinishPolylineInner, PocketRings::kCgalFinishPolylineInner,
+        PocketRings::kAllArcs, PocketRings::kAllPolylines}) {
     for (const double chord_tol : {1e-6, 1e-5}) {
       SCOPED_TRACE("method " + std::to_string(static_cast<int>(method)) + " chord tolerance " +
                    std::to_string(chord_tol));
@@ -178,7 +180,8 @@ TEST(Offset, PocketRingsKeepTheirDistanceFromWallsAndIsland) {
       for (std::size_t k = 0; k < rings.size(); ++k) {
         SCOPED_TRACE("ring " + std::to_string(k));
         const bool arcs = method == PocketRings::kAllArcs ||
-                          (k == 0 && method == PocketRings::kArcFinishPolylineInner);
+                          (k == 0 && (method == PocketRings::kArcFinishPolylineInner ||
+                                      method == PocketRings::kCgalFinishPolylineInner));
         // Arc rings have round corners while they pass a concave corner or the island (the
         // innermost ones, past both, are straight).
         if (arcs && k == 0) {
@@ -347,6 +350,287 @@ TEST(Raster, ScanLinesEndAtTheToolRadiusAndStayInside) {
     for (std::size_t i = 1; i < w.size(); ++i)
       EXPECT_LE(w[i] - w[i - 1], 0.002 + 2e-8);  // + the vertex nudge
   }
+}
+
+}  // namespace
+}  // namespace quell::geometry
+
+// Arc-exact rings from Clipper's topology (geometry/src/arc_offset.cpp), checked against CGAL
+// (an independent implementation), against the polygon's own distance (exactness), a golden
+// case written out by hand, and the fallback to CGAL.
+namespace quell::geometry {
+namespace {
+
+// One expected segment: a line, or an arc about `center` sweeping `sweep` rad.
+struct Piece {
+  bool arc = false;
+  Point start, end;
+  Point center = Point::Zero();
+  double radius = 0.0, sweep = 0.0;
+};
+
+Piece piece_of(const Segment& s) {
+  Piece p{s.is_arc(), s.start(), s.end()};
+  if (s.is_arc()) {
+    p.center = s.as_arc().center;
+    p.radius = s.as_arc().radius_m;
+    p.sweep = s.as_arc().sweep_rad;
+  }
+  return p;
+}
+
+std::vector<Piece> pieces_of(const Path& p) {
+  std::vector<Piece> out;
+  for (const Segment& s : p.segments()) out.push_back(piece_of(s));
+  return out;
+}
+
+// The index of the segment of `path` starting within tol of p, or size() if none.
+std::size_t segment_starting_at(const Path& path, const Point& p, double tol) {
+  for (std::size_t i = 0; i < path.segments().size(); ++i)
+    if ((path.segments()[i].start() - p).norm() <= tol) return i;
+  return path.segments().size();
+}
+
+// `got` has the pieces of `want` in the same order after aligning the first one: same kinds,
+// ends within tol, arcs with the same centre and radius within tol and sweeps within tol of
+// arc length.
+void expect_same_pieces(const std::vector<Piece>& got, const std::vector<Piece>& want, double tol) {
+  ASSERT_EQ(got.size(), want.size());
+  const std::size_t n = want.size();
+  std::size_t k0 = 0;
+  while (k0 < n && (got[k0].start - want.front().start).norm() > tol) ++k0;
+  ASSERT_LT(k0, n) << "no segment starts at the expected first point";
+  for (std::size_t i = 0; i < n; ++i) {
+    SCOPED_TRACE("segment " + std::to_string(i));
+    const Piece& g = got[(k0 + i) % n];
+    const Piece& w = want[i];
+    ASSERT_EQ(g.arc, w.arc);
+    EXPECT_LE((g.start - w.start).norm(), tol);
+    EXPECT_LE((g.end - w.end).norm(), tol);
+    if (w.arc) {
+      EXPECT_LE((g.center - w.center).norm(), tol);
+      EXPECT_NEAR(g.radius, w.radius, tol);
+      EXPECT_NEAR(g.sweep * w.radius, w.sweep * w.radius, tol);  // arc length
+    }
+  }
+}
+
+void expect_same_loop(const Path& got, const std::vector<Piece>& want, double tol) {
+  ASSERT_EQ(got.segments().size(), want.size());
+  expect_same_pieces(pieces_of(got), want, tol);
+}
+
+// CGAL's pieces of a loop follow ours: aligned at our first segment's start, each of our
+// segments is covered by one or more consecutive CGAL pieces of the same kind (CGAL splits the
+// offset of one edge into several lines through rational points near it), every piece's ends
+// within tol of our segment, arcs with our centre and radius within tol, the last piece ending
+// within tol of our segment's end; every CGAL piece is used once.
+void expect_follows(const Path& ours, const Path& cgal, double tol) {
+  const std::vector<Segment>& theirs = cgal.segments();
+  const std::size_t n = theirs.size();
+  const std::size_t k0 = segment_starting_at(cgal, ours.start(), tol);
+  ASSERT_LT(k0, n) << "no CGAL piece starts at our first point";
+  std::size_t used = 0;
+  for (std::size_t i = 0; i < ours.segments().size(); ++i) {
+    SCOPED_TRACE("segment " + std::to_string(i));
+    const Segment& w = ours.segments()[i];
+    bool done = false;
+    while (!done) {
+      ASSERT_LT(used, n) << "CGAL's pieces end before ours";
+      const Segment& g = theirs[(k0 + used++) % n];
+      ASSERT_EQ(g.is_arc(), w.is_arc());
+      EXPECT_LE(w.distance(g.start()), tol);
+      EXPECT_LE(w.distance(g.end()), tol);
+      if (w.is_arc()) {
+        EXPECT_LE((g.as_arc().center - w.as_arc().center).norm(), tol);
+        EXPECT_NEAR(g.as_arc().radius_m, w.as_arc().radius_m, tol);
+        EXPECT_GT(g.as_arc().sweep_rad * w.as_arc().sweep_rad, 0.0);
+      }
+      done = (g.end() - w.end()).norm() <= tol;
+    }
+  }
+  EXPECT_EQ(used, n);
+}
+
+// Ours has no two consecutive segments on one curve (lines on one line, arcs on one circle).
+void expect_minimal(const Path& p) {
+  const std::vector<Segment>& segs = p.segments();
+  for (std::size_t i = 0; i < segs.size(); ++i) {
+    const Segment& a = segs[i];
+    const Segment& b = segs[(i + 1) % segs.size()];
+    if (a.is_arc() != b.is_arc()) continue;
+    if (a.is_arc()) {
+      EXPECT_GT((a.as_arc().center - b.as_arc().center).norm(), 1e-12) << "arcs " << i;
+    } else {
+      const Point u = a.end_tangent(), v = b.start_tangent();
+      EXPECT_GT(std::abs(u.x() * v.y() - u.y() * v.x()), 0.0) << "lines " << i;
+    }
+  }
+}
+
+// Same loops as CGAL's (matched by kind and by a shared segment start; CGAL orders its loops
+// differently), each followed by CGAL's pieces as expect_follows.
+void expect_same_as_cgal(const std::vector<OffsetLoop>& got, const std::vector<OffsetLoop>& cgal,
+                         double tol) {
+  ASSERT_EQ(got.size(), cgal.size());
+  std::vector<bool> used(cgal.size(), false);
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    SCOPED_TRACE("loop " + std::to_string(i));
+    std::size_t match = cgal.size();
+    for (std::size_t j = 0; j < cgal.size() && match == cgal.size(); ++j)
+      if (!used[j] && cgal[j].is_hole == got[i].is_hole &&
+          segment_starting_at(cgal[j].path, got[i].path.start(), tol) <
+              cgal[j].path.segments().size())
+        match = j;
+    ASSERT_LT(match, cgal.size()) << "no CGAL loop passes through this loop's start";
+    used[match] = true;
+    expect_minimal(got[i].path);
+    expect_follows(got[i].path, cgal[match].path, tol);
+  }
+}
+
+// Largest |distance to the boundary - expected| over 16 samples per segment (ends included).
+double worst_exact_error(const Polygon& poly, const std::vector<OffsetLoop>& loops, double r) {
+  double worst = 0.0;
+  for (const OffsetLoop& l : loops)
+    for (const Segment& s : l.path.segments())
+      for (int k = 0; k <= 16; ++k)
+        worst = std::max(
+            worst, std::abs(poly.boundary_distance_m(s.point_at(s.length_m() * k / 16.0)) - r));
+  return worst;
+}
+
+std::vector<OffsetLoop> snapped(const Polygon& p, double d, double chord_tol = 1e-6) {
+  std::string why;
+  auto loops = detail::snapped_offset(p, d, chord_tol, &why);
+  EXPECT_TRUE(loops.has_value()) << why;
+  return loops ? *loops : std::vector<OffsetLoop>{};
+}
+
+// Golden: an L-shaped pocket (reflex corner at (40, 40) mm) with a 12 mm square island, tool
+// radius 2 mm. The outer loop: the walls moved in by 2 mm, one quarter arc about the reflex
+// corner; the island's loop (clockwise): its sides moved out by 2 mm, quarter arcs about its
+// corners. All to 1e-12 m: the geometry is exact.
+TEST(ArcOffset, GoldenLPocketWithSquareIsland) {
+  const Ring l_shape{{0, 0}, {0.1, 0}, {0.1, 0.04}, {0.04, 0.04}, {0.04, 0.1}, {0, 0.1}};
+  const Polygon p = Polygon::make(l_shape, {square_ring(0.012, 0.012, 0.012, false)});
+  const double r = 0.002, q = kPi / 2;
+  const auto loops = snapped(p, -r);
+  ASSERT_EQ(loops.size(), 2u);
+  EXPECT_FALSE(loops[0].is_hole);
+  EXPECT_TRUE(loops[1].is_hole);
+  auto line = [](Point a, Point b) { return Piece{false, a, b}; };
+  auto arc = [&](Point a, Point b, Point c, double sweep) {
+    return Piece{true, a, b, c, r, sweep};
+  };
+  expect_same_loop(
+      loops[0].path,
+      {line({0.002, 0.002}, {0.098, 0.002}), line({0.098, 0.002}, {0.098, 0.038}),
+       line({0.098, 0.038}, {0.04, 0.038}), arc({0.04, 0.038}, {0.038, 0.04}, {0.04, 0.04}, -q),
+       line({0.038, 0.04}, {0.038, 0.098}), line({0.038, 0.098}, {0.002, 0.098}),
+       line({0.002, 0.098}, {0.002, 0.002})},
+      1e-12);
+  expect_same_loop(loops[1].path,
+                   {line({0.012, 0.026}, {0.024, 0.026}),
+                    arc({0.024, 0.026}, {0.026, 0.024}, {0.024, 0.024}, -q),
+                    line({0.026, 0.024}, {0.026, 0.012}),
+                    arc({0.026, 0.012}, {0.024, 0.010}, {0.024, 0.012}, -q),
+                    line({0.024, 0.010}, {0.012, 0.010}),
+                    arc({0.012, 0.010}, {0.010, 0.012}, {0.012, 0.012}, -q),
+                    line({0.010, 0.012}, {0.010, 0.024}),
+                    arc({0.010, 0.024}, {0.012, 0.026}, {0.012, 0.024}, -q)},
+                   1e-12);
+  EXPECT_LT(worst_exact_error(p, loops, r), 1e-12);
+}
+
+// Cross-check with CGAL and exactness on seeded random star polygons, half with an island, at
+// every pocket ring's distance (some split into several loops, some go round the island) and
+// grown: the same loops, segments and kinds within 1e-6 m (CGAL's tolerance is 1e-7 m), and
+// every sample of every segment exactly |d| from the boundary (1e-9 m: no approximation).
+TEST(ArcOffset, SameLoopsAsCgalAndExactOnRandomPolygons) {
+  constexpr std::uint32_t kSeed =
+      20261215;  // the polygons of PolylineRingsHaveTheLoopsOfTheArcRings
+  int compared = 0, split = 0, fell_back = 0;
+  for (int c = 0; c < 16; ++c) {
+    SCOPED_TRACE(quell_test::trace("arc-exact vs CGAL", kSeed, c));
+    std::mt19937 rng(kSeed + static_cast<std::uint32_t>(c));
+    const Point centre(0.05, 0.02);
+    const Ring outer = random_star(rng, centre, 0.02, 0.05, 8 + c);
+    std::vector<Ring> holes;
+    if (c % 2 == 1) {
+      Ring island;
+      for (int i = 7; i-- > 0;) {
+        const double a = kTwoPi * (i + quell_test::uniform(rng, 0.0, 0.6)) / 7.0;
+        island.emplace_back(centre + quell_test::uniform(rng, 0.004, 0.01) *
+                                         Point(std::cos(a), std::sin(a)));
+      }
+      holes.push_back(island);
+    }
+    const Polygon p = Polygon::make(outer, holes);
+    const double r0 = quell_test::uniform(rng, 0.001, 0.003);
+    const double step = quell_test::uniform(rng, 0.001, 2 * r0);
+    std::vector<double> distances{quell_test::uniform(rng, 0.001, 0.004)};
+    for (double d = r0; !offset_polygon(p, -d).empty(); d += step) distances.push_back(-d);
+    for (const double d : distances) {
+      SCOPED_TRACE("d = " + std::to_string(d));
+      detail::ArcOffsetReport report;
+      const auto loops = detail::arc_offset_polygon(p, d, 1e-6, {}, &report);
+      if (report.fell_back) {
+        ++fell_back;
+        ADD_FAILURE() << "fell back: " << report.reason;
+        continue;
+      }
+      const auto cgal = offset_polygon(p, d);
+      expect_same_as_cgal(loops, cgal, 1e-6);
+      EXPECT_LT(worst_exact_error(p, loops, std::abs(d)), 1e-9);
+      ++compared;
+      split += std::count_if(loops.begin(), loops.end(), [](auto& l) { return !l.is_hole; }) > 1;
+    }
+  }
+  EXPECT_GT(compared, 50);
+  EXPECT_GT(split, 0);  // the cases bite: some rings split at bottlenecks
+  EXPECT_EQ(fell_back, 0);
+}
+
+// The benchmark's 500-vertex polygon (bench/bench_planner.cpp): ring 0 of its pocket.
+TEST(ArcOffset, SameLoopsAsCgalOnTheBenchmarkPolygon) {
+  Ring ring;
+  for (int i = 0; i < 500; ++i) {
+    const double a = kTwoPi * i / 500.0;
+    const double rho = 0.1 + 0.01 * std::sin(7 * a) + 0.004 * std::cos(23 * a);
+    ring.emplace_back(rho * std::cos(a), rho * std::sin(a));
+  }
+  const Polygon p = Polygon::make(ring);
+  const auto loops = snapped(p, -0.003);
+  expect_same_as_cgal(loops, offset_polygon(p, -0.003), 1e-6);
+  EXPECT_LT(worst_exact_error(p, loops, 0.003), 1e-9);
+  EXPECT_TRUE(has_arc(loops));
+}
+
+// A junction moved by 10 um (a test hook) fails the checks against Clipper's polyline: the
+// ring is CGAL's, segment for segment, and the report says so.
+TEST(ArcOffset, FallsBackToCgalWhenACheckFails) {
+  const Ring l_shape{{0, 0}, {0.1, 0}, {0.1, 0.04}, {0.04, 0.04}, {0.04, 0.1}, {0, 0.1}};
+  const Polygon p = Polygon::make(l_shape, {square_ring(0.012, 0.012, 0.012, false)});
+  detail::ArcOffsetReport report;
+  detail::ArcOffsetHooks hooks;
+  hooks.junction_shift_m = Point(1e-5, 0.0);
+  const auto loops = detail::arc_offset_polygon(p, -0.002, 1e-6, {}, &report, hooks);
+  EXPECT_TRUE(report.fell_back);
+  EXPECT_NE(report.reason.find("from Clipper's polyline"), std::string::npos) << report.reason;
+  const auto cgal = offset_polygon(p, -0.002);
+  ASSERT_EQ(loops.size(), cgal.size());
+  for (std::size_t i = 0; i < loops.size(); ++i) {
+    ASSERT_EQ(loops[i].path.segments().size(), cgal[i].path.segments().size());
+    for (std::size_t k = 0; k < loops[i].path.segments().size(); ++k) {
+      EXPECT_EQ(loops[i].path.segments()[k].start(), cgal[i].path.segments()[k].start());
+      EXPECT_EQ(loops[i].path.segments()[k].is_arc(), cgal[i].path.segments()[k].is_arc());
+    }
+  }
+  // Without the hook the same call does not fall back.
+  (void)detail::arc_offset_polygon(p, -0.002, 1e-6, {}, &report);
+  EXPECT_FALSE(report.fell_back) << report.reason;
 }
 
 }  // namespace

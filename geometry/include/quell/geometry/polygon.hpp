@@ -85,9 +85,18 @@ std::vector<OffsetLoop> contour_toolpath(const Polygon& polygon, double tool_rad
 
 /// How pocket_toolpath() computes its rings.
 enum class PocketRings {
-  /// Ring 0 (the finishing pass) by CGAL with true arcs; rings k >= 1 (roughing) by Clipper,
-  /// their round corners as chords within chord_tolerance_m. About 10x faster for 10 rings.
+  /// Ring 0 (the finishing pass) with true arcs, arc-exact from Clipper's topology: Clipper's
+  /// round-join polyline says which polygon edge or vertex each piece comes from, and the
+  /// pieces are rebuilt exactly (lines on the edges' offset lines, arcs of radius d about the
+  /// vertices, junctions computed exactly). Each loop is checked against Clipper's polyline
+  /// (junctions within chord_tolerance_m + 10 nm of it, lines and arcs in its direction, same
+  /// orientation and area); a ring that fails a check is computed by CGAL as in kAllArcs.
+  /// Rings k >= 1 (roughing) by Clipper, their round corners as chords within
+  /// chord_tolerance_m. The default: about as fast as kAllPolylines.
   kArcFinishPolylineInner,
+  /// Ring 0 by CGAL with true arcs (offset_polygon), rings k >= 1 by Clipper as polylines:
+  /// the previous default, about 10x slower than kArcFinishPolylineInner.
+  kCgalFinishPolylineInner,
   /// Every ring by CGAL with true arcs (offset_polygon): the slow baseline.
   kAllArcs,
   /// Every ring by Clipper as polylines (the fastest; no arcs at all).
@@ -99,22 +108,25 @@ struct PocketOptions {
   double tool_radius_m = 0.0;    ///< > 0
   double stepover_m = 0.0;       ///< distance between rings, > 0 and <= 2 tool_radius_m
   std::size_t max_rings = 1000;  ///< >= 1; fewer rings if the region is used up first
-  OffsetOptions offset;          ///< for the rings CGAL computes
+  OffsetOptions offset;          ///< for the rings CGAL computes (and ring 0's fallback)
   PocketRings rings = PocketRings::kArcFinishPolylineInner;
   /// For the polyline rings: how much nearer to the walls than its offset a point of a
   /// polyline ring may lie (chord sagitta at round corners plus Clipper's 1 nm rounding), m;
-  /// finite and >= 40e-9. Points never lie farther than the offset by more than 4 nm.
+  /// finite and >= 40e-9. Points never lie farther than the offset by more than 4 nm. Also
+  /// the chords of the polyline kArcFinishPolylineInner rebuilds ring 0 from.
   double chord_tolerance_m = 1e-6;
 };
 
 /// Pocket rings: ring k (k = 0, 1, ...) is the offset of the polygon by -(tool_radius_m + k
 /// stepover_m), each computed from the polygon itself (no accumulated error), until a ring
 /// is empty or max_rings are made. rings[0] is the finishing pass along the walls and islands.
-/// A ring is offset_polygon() (true arcs) or, as options.rings selects, the same loops with
+/// A ring is offset_polygon() (true arcs), the same loops with true arcs rebuilt from
+/// Clipper's topology (ring 0 of kArcFinishPolylineInner; loops in Clipper's order: each
+/// outer boundary followed by its holes), or, as options.rings selects, the same loops with
 /// round corners as polylines (Clipper; same loop order and orientation).
 /// Throws std::invalid_argument for a non-positive radius or stepover, stepover_m >
 /// 2 tool_radius_m (material would be left between rings), max_rings == 0 or a
-/// chord_tolerance_m below 40e-9 m (when polyline rings are asked for).
+/// chord_tolerance_m below 40e-9 m (unless options.rings is kAllArcs).
 std::vector<std::vector<OffsetLoop>> pocket_toolpath(const Polygon& polygon,
                                                      const PocketOptions& options);
 
