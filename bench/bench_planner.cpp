@@ -39,11 +39,30 @@ void pocket500x10(benchmark::State& state, quell::geometry::PocketRings rings) {
   for (auto _ : state) benchmark::DoNotOptimize(quell::geometry::pocket_toolpath(p, o));
 }
 
-// The default: ring 0 with CGAL arcs, rings 1-9 by Clipper (chords within 1 um).
+// The default: ring 0 with true arcs rebuilt exactly from Clipper's topology, rings 1-9 by
+// Clipper (chords within 1 um).
 void BM_Pocket500x10(benchmark::State& state) {
   pocket500x10(state, quell::geometry::PocketRings::kArcFinishPolylineInner);
 }
 BENCHMARK(BM_Pocket500x10)->Unit(benchmark::kMillisecond);
+
+// The previous default: ring 0 by CGAL, rings 1-9 by Clipper.
+void BM_Pocket500x10CgalFinish(benchmark::State& state) {
+  pocket500x10(state, quell::geometry::PocketRings::kCgalFinishPolylineInner);
+}
+BENCHMARK(BM_Pocket500x10CgalFinish)->Unit(benchmark::kMillisecond);
+
+// Ring 0 alone (the offset by the tool radius, 3 mm) rebuilt from Clipper's topology: against
+// CGAL's ring 0 of the same polygon (BM_Baseline_OneRing500).
+void BM_PocketRing0Arcs500(benchmark::State& state) {
+  const auto p = star500();
+  quell::geometry::PocketOptions o;
+  o.tool_radius_m = 0.003;
+  o.stepover_m = 0.002;
+  o.max_rings = 1;
+  for (auto _ : state) benchmark::DoNotOptimize(quell::geometry::pocket_toolpath(p, o));
+}
+BENCHMARK(BM_PocketRing0Arcs500)->Unit(benchmark::kMillisecond);
 
 // Every ring by Clipper (chords within 1 um).
 void BM_Pocket500x10Polylines(benchmark::State& state) {
@@ -214,7 +233,13 @@ const bool r1 = quell::bench::register_ratio(
     {"BM_Pocket500x10", "BM_Baseline_OneRing500", "10 pocket rings vs one ring (500 vertices)"});
 const bool r6 = quell::bench::register_ratio(
     {"BM_Pocket500x10", "BM_Baseline_Pocket500x10Arcs",
-     "10 pocket rings: CGAL ring 0 + Clipper rings 1-9 vs all 10 by CGAL"});
+     "10 pocket rings: arc-exact ring 0 + Clipper rings 1-9 vs all 10 by CGAL"});
+const bool r9 = quell::bench::register_ratio(
+    {"BM_PocketRing0Arcs500", "BM_Baseline_OneRing500",
+     "pocket ring 0 with true arcs: from Clipper's topology vs by CGAL (500 vertices)"});
+const bool r10 = quell::bench::register_ratio(
+    {"BM_Pocket500x10", "BM_Pocket500x10CgalFinish",
+     "10 pocket rings: arc-exact ring 0 vs CGAL ring 0 (rings 1-9 by Clipper in both)"});
 const bool r7 =
     quell::bench::register_ratio({"BM_Pocket500x10Polylines", "BM_Baseline_Pocket500x10Arcs",
                                   "10 pocket rings: all by Clipper vs all by CGAL"});

@@ -322,13 +322,15 @@ int run_plan(const PlanArgs& a) {
       const std::string ring_kind = text(op, "job.operation", "rings", "arc_finish");
       if (ring_kind == "arc_finish")
         po.rings = geometry::PocketRings::kArcFinishPolylineInner;
+      else if (ring_kind == "cgal_finish")
+        po.rings = geometry::PocketRings::kCgalFinishPolylineInner;
       else if (ring_kind == "arcs")
         po.rings = geometry::PocketRings::kAllArcs;
       else if (ring_kind == "polylines")
         po.rings = geometry::PocketRings::kAllPolylines;
       else
         fail_input(kWhere, "job.operation.rings = '" + ring_kind +
-                               "' must be 'arc_finish', 'arcs' or 'polylines'");
+                               "' must be 'arc_finish', 'cgal_finish', 'arcs' or 'polylines'");
       po.tool_radius_m = radius;
       po.stepover_m = number(op, "job.operation", "stepover_mm") * kMm;
       const double rings = number_or(op, "job.operation", "max_rings", 1000);

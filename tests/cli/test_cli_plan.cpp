@@ -138,10 +138,12 @@ TEST(CliPlan, WrittenGcodePlansToTheSameToolpath) {
 }
 
 // operation.rings: the same rings either way; arcs only where asked for (the lead arcs stay).
+// arc_finish (ring 0 rebuilt exactly from Clipper's topology) and cgal_finish (ring 0 by CGAL)
+// write the same G2/G3 arcs and the same feed length.
 TEST(CliPlan, PocketRingKinds) {
   json job = json::parse(slurp(std::string(QUELL_EXAMPLES_DIR) + "/pocket_island.json"));
   std::map<std::string, json> runs;
-  for (const std::string kind : {"arcs", "arc_finish", "polylines"}) {
+  for (const std::string kind : {"arcs", "arc_finish", "cgal_finish", "polylines"}) {
     SCOPED_TRACE(kind);
     job["operation"]["rings"] = kind;
     const CliRun r =
@@ -157,11 +159,24 @@ TEST(CliPlan, PocketRingKinds) {
             runs["arc_finish"]["toolpath"]["arcs"].get<int>());
   EXPECT_GT(runs["arc_finish"]["toolpath"]["arcs"].get<int>(),
             runs["polylines"]["toolpath"]["arcs"].get<int>());
+  EXPECT_EQ(runs["arc_finish"]["toolpath"]["arcs"], runs["cgal_finish"]["toolpath"]["arcs"]);
+  // The written programs: ring 0's arcs are G2/G3 moves.
+  auto arc_moves = [](const std::string& kind) {
+    std::istringstream nc(slurp(temp_dir() / ("plan-rings-" + kind) / "toolpath.nc"));
+    int n = 0;
+    for (std::string line; std::getline(nc, line);)
+      n += line.rfind("G2 ", 0) == 0 || line.rfind("G3 ", 0) == 0;
+    return n;
+  };
+  EXPECT_EQ(arc_moves("arc_finish"), arc_moves("cgal_finish"));
+  EXPECT_GT(arc_moves("arc_finish"), arc_moves("polylines"));
+  EXPECT_NEAR(runs["arc_finish"]["toolpath"]["feed_length_m"].get<double>(),
+              runs["cgal_finish"]["toolpath"]["feed_length_m"].get<double>(), 1e-5);
   job["operation"]["rings"] = "spiral";
   const CliRun bad = quell_test::quell("plan '" + write_job("rings-bad.json", job) + "'");
   EXPECT_EQ(bad.code, 2);
-  EXPECT_THAT(bad.err, HasSubstr("job.operation.rings = 'spiral' must be 'arc_finish', 'arcs' or "
-                                 "'polylines'"));
+  EXPECT_THAT(bad.err, HasSubstr("job.operation.rings = 'spiral' must be 'arc_finish', "
+                                 "'cgal_finish', 'arcs' or 'polylines'"));
 }
 
 TEST(CliPlan, ClampsArePlannedAroundAndTheWrittenProgramClearsThem) {
