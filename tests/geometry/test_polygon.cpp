@@ -551,7 +551,7 @@ TEST(ArcOffset, GoldenLPocketWithSquareIsland) {
 TEST(ArcOffset, SameLoopsAsCgalAndExactOnRandomPolygons) {
   constexpr std::uint32_t kSeed =
       20261215;  // the polygons of PolylineRingsHaveTheLoopsOfTheArcRings
-  int compared = 0, split = 0, fell_back = 0;
+  int compared = 0, split = 0, round_island = 0, fell_back = 0;
   for (int c = 0; c < 16; ++c) {
     SCOPED_TRACE(quell_test::trace("arc-exact vs CGAL", kSeed, c));
     std::mt19937 rng(kSeed + static_cast<std::uint32_t>(c));
@@ -586,10 +586,13 @@ TEST(ArcOffset, SameLoopsAsCgalAndExactOnRandomPolygons) {
       EXPECT_LT(worst_exact_error(p, loops, std::abs(d)), 1e-9);
       ++compared;
       split += std::count_if(loops.begin(), loops.end(), [](auto& l) { return !l.is_hole; }) > 1;
+      round_island += std::any_of(loops.begin(), loops.end(), [](auto& l) { return l.is_hole; });
     }
   }
-  EXPECT_GT(compared, 50);
-  EXPECT_GT(split, 0);  // the cases bite: some rings split at bottlenecks
+  EXPECT_GE(compared, 100);
+  // The cases bite: some rings split at bottlenecks, some go round the island.
+  EXPECT_GT(split, 0);
+  EXPECT_GT(round_island, 0);
   EXPECT_EQ(fell_back, 0);
 }
 

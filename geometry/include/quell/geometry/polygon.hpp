@@ -89,8 +89,10 @@ enum class PocketRings {
   /// round-join polyline says which polygon edge or vertex each piece comes from, and the
   /// pieces are rebuilt exactly (lines on the edges' offset lines, arcs of radius d about the
   /// vertices, junctions computed exactly). Each loop is checked against Clipper's polyline
-  /// (junctions within chord_tolerance_m + 10 nm of it, lines and arcs in its direction, same
-  /// orientation and area); a ring that fails a check is computed by CGAL as in kAllArcs.
+  /// (junctions within chord_tolerance_m + 10 nm of it, or that over sin(a / 2) where two
+  /// distant features cross at an angle a, as Clipper's chords cross off the true point; lines
+  /// and arcs in its direction; same orientation; area within 2 (chord_tolerance_m + 10 nm)
+  /// times its perimeter); a ring that fails a check is computed by CGAL as in kAllArcs.
   /// Rings k >= 1 (roughing) by Clipper, their round corners as chords within
   /// chord_tolerance_m. The default: about as fast as kAllPolylines.
   kArcFinishPolylineInner,
