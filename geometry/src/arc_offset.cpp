@@ -166,13 +166,6 @@ double loop_area_m2(const std::vector<Segment>& segs) {
   return 0.5 * twice;
 }
 
-double point_segment_distance(const Point& p, const Point& a, const Point& b) {
-  const Point d = b - a;
-  const double n = d.squaredNorm();
-  const double t = n > 0.0 ? std::clamp((p - a).dot(d) / n, 0.0, 1.0) : 0.0;
-  return (p - (a + t * d)).norm();
-}
-
 // A run of Clipper's segments begin, begin + 1, ..., begin + count - 1 (mod m) from one
 // feature; count 0 for a feature inserted between two runs.
 struct Run {
@@ -251,7 +244,7 @@ class Snapper {
             std::max(0.01, 0.5 * std::abs(cross(b_.tangent(a.f, J[i]), b_.tangent(c.f, J[i]))));
       double dist = std::numeric_limits<double>::infinity();
       for (std::size_t k = a.begin, e = a.count + c.count + 1; e-- > 0; k = (k + 1) % m)
-        dist = std::min(dist, point_segment_distance(J[i], P[k], P[(k + 1) % m]));
+        dist = std::min(dist, Segment(Line{P[k], P[(k + 1) % m]}, kWhere).distance(J[i]));
       slack[i] = allowed;
       if (!(dist <= allowed))
         return fail("junction " + std::to_string(i) + " " + format_point(J[i]) + " m lies " +

@@ -61,6 +61,24 @@ Ring random_star(std::mt19937& rng, const Point& c, double r_lo, double r_hi, in
   return ring;
 }
 
+// Case c of the seeded pocket cross-checks: a random star with 8 + c vertices, with a jittered
+// heptagonal island (clockwise, simple by construction) for odd c.
+Polygon random_pocket(std::mt19937& rng, int c) {
+  const Point centre(0.05, 0.02);
+  const Ring outer = random_star(rng, centre, 0.02, 0.05, 8 + c);
+  std::vector<Ring> holes;
+  if (c % 2 == 1) {
+    Ring island;
+    for (int i = 7; i-- > 0;) {
+      const double a = kTwoPi * (i + quell_test::uniform(rng, 0.0, 0.6)) / 7.0;
+      island.emplace_back(centre +
+                          quell_test::uniform(rng, 0.004, 0.01) * Point(std::cos(a), std::sin(a)));
+    }
+    holes.push_back(island);
+  }
+  return Polygon::make(outer, holes);
+}
+
 TEST(Polygon, RejectsSelfIntersectionWithEdgeIndices) {
   const Ring bowtie{{0, 0}, {1, 1}, {1, 0}, {0, 1}};
   const std::string m = message_of([&] { (void)Polygon::make(bowtie, {}, "job shape"); });
@@ -228,20 +246,7 @@ TEST(Offset, PolylineRingsHaveTheLoopsOfTheArcRings) {
   for (int c = 0; c < 16; ++c) {
     SCOPED_TRACE(quell_test::trace("polyline vs arc rings", kSeed, c));
     std::mt19937 rng(kSeed + static_cast<std::uint32_t>(c));
-    const Point centre(0.05, 0.02);
-    const Ring outer = random_star(rng, centre, 0.02, 0.05, 8 + c);
-    std::vector<Ring> holes;
-    if (c % 2 == 1) {
-      // A jittered heptagon (clockwise), simple by construction.
-      Ring island;
-      for (int i = 7; i-- > 0;) {
-        const double a = kTwoPi * (i + quell_test::uniform(rng, 0.0, 0.6)) / 7.0;
-        island.emplace_back(centre + quell_test::uniform(rng, 0.004, 0.01) *
-                                         Point(std::cos(a), std::sin(a)));
-      }
-      holes.push_back(island);
-    }
-    const Polygon p = Polygon::make(outer, holes);
+    const Polygon p = random_pocket(rng, c);
     PocketOptions opt;
     opt.tool_radius_m = quell_test::uniform(rng, 0.001, 0.003);
     opt.stepover_m = quell_test::uniform(rng, 0.001, 2 * opt.tool_radius_m);
@@ -549,25 +554,12 @@ TEST(ArcOffset, GoldenLPocketWithSquareIsland) {
 // grown: the same loops, segments and kinds within 1e-6 m (CGAL's tolerance is 1e-7 m), and
 // every sample of every segment exactly |d| from the boundary (1e-9 m: no approximation).
 TEST(ArcOffset, SameLoopsAsCgalAndExactOnRandomPolygons) {
-  constexpr std::uint32_t kSeed =
-      20261215;  // the polygons of PolylineRingsHaveTheLoopsOfTheArcRings
+  constexpr std::uint32_t kSeed = 20261215;  // PolylineRingsHaveTheLoopsOfTheArcRings' polygons
   int compared = 0, split = 0, round_island = 0, fell_back = 0;
   for (int c = 0; c < 16; ++c) {
     SCOPED_TRACE(quell_test::trace("arc-exact vs CGAL", kSeed, c));
     std::mt19937 rng(kSeed + static_cast<std::uint32_t>(c));
-    const Point centre(0.05, 0.02);
-    const Ring outer = random_star(rng, centre, 0.02, 0.05, 8 + c);
-    std::vector<Ring> holes;
-    if (c % 2 == 1) {
-      Ring island;
-      for (int i = 7; i-- > 0;) {
-        const double a = kTwoPi * (i + quell_test::uniform(rng, 0.0, 0.6)) / 7.0;
-        island.emplace_back(centre + quell_test::uniform(rng, 0.004, 0.01) *
-                                         Point(std::cos(a), std::sin(a)));
-      }
-      holes.push_back(island);
-    }
-    const Polygon p = Polygon::make(outer, holes);
+    const Polygon p = random_pocket(rng, c);
     const double r0 = quell_test::uniform(rng, 0.001, 0.003);
     const double step = quell_test::uniform(rng, 0.001, 2 * r0);
     std::vector<double> distances{quell_test::uniform(rng, 0.001, 0.004)};
