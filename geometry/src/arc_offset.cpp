@@ -279,16 +279,21 @@ class Snapper {
           sign * sweep_to_rad(cur - c, end - c,
                               d_ < 0.0 ? Direction::kClockwise : Direction::kCounterClockwise);
       // Clipper's turn about c from cur through the run to end: each chord step turns the
-      // arc's way (the first and last, to and from the junctions, may turn back by as much as
-      // the junctions may lie off the polyline), and the total is the arc's sweep (not a full
-      // turn more or less).
+      // arc's way, except near a junction, where Clipper's chords may cross as far off the
+      // true point as the junction may lie off them (both ends of a step turning back lie that
+      // near the junction); and the total is the arc's sweep (not a full turn more or less).
+      const Point start = cur;
+      const double near_start = slack[(i + n - 1) % n] + 2.0 * kClipperRounding_m;
+      const double near_end = slack[i] + 2.0 * kClipperRounding_m;
       double turned = 0.0;
       Point from = cur;
       for (std::size_t k = run.begin, e = run.count + 2; e-- > 0; k = (k + 1) % m) {
         const Point& to = e == 0 ? end : P[k];
         const double step = std::atan2(cross(from - c, to - c), (from - c).dot(to - c));
-        const double back = e == run.count + 1 ? slack[(i + n - 1) % n] : (e == 0 ? slack[i] : 0.0);
-        if (step * sign < -2.0 * (back + kClipperRounding_m) / r_)
+        const bool by_junction =
+            ((from - start).norm() <= near_start && (to - start).norm() <= near_start) ||
+            ((from - end).norm() <= near_end && (to - end).norm() <= near_end);
+        if (step * sign < 0.0 && !by_junction)
           return fail("arc " + std::to_string(i) + " turns against its Clipper run");
         turned += step;
         from = to;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -430,7 +431,9 @@ void expect_same_loop(const Path& got, const std::vector<Piece>& want, double to
 // segments is covered by one or more consecutive CGAL pieces of the same kind (CGAL splits the
 // offset of one edge into several lines through rational points near it), every piece's ends
 // within tol of our segment, arcs with our centre and radius within tol, the last piece ending
-// within tol of our segment's end; every CGAL piece is used once.
+// within tol of our segment's end; every CGAL piece is used once. CGAL pieces shorter than tol
+// (the lines of a few nm it puts between arcs whose approximated ends miss) only need to lie
+// within tol of our segment.
 void expect_follows(const Path& ours, const Path& cgal, double tol) {
   const std::vector<Segment>& theirs = cgal.segments();
   const std::size_t n = theirs.size();
@@ -444,6 +447,12 @@ void expect_follows(const Path& ours, const Path& cgal, double tol) {
     while (!done) {
       ASSERT_LT(used, n) << "CGAL's pieces end before ours";
       const Segment& g = theirs[(k0 + used++) % n];
+      // CGAL's approximated arc ends do not always meet: it joins them by a line of a few nm.
+      if (g.length_m() <= tol) {
+        EXPECT_LE(w.distance(g.start()), tol);
+        done = (g.end() - w.end()).norm() <= tol;
+        continue;
+      }
       ASSERT_EQ(g.is_arc(), w.is_arc());
       EXPECT_LE(w.distance(g.start()), tol);
       EXPECT_LE(w.distance(g.end()), tol);
@@ -586,6 +595,44 @@ TEST(ArcOffset, SameLoopsAsCgalAndExactOnRandomPolygons) {
   EXPECT_GT(split, 0);
   EXPECT_GT(round_island, 0);
   EXPECT_EQ(fell_back, 0);
+}
+
+// Erosions down to where the region vanishes, at chord tolerances 40 nm to 10 um: arcs of far
+// apart vertices cross at small angles and Clipper's chords cross off the true point (its
+// chords there may turn back near the junction). The seeds are those where a 300-case stress
+// run (2972 rings, with islands in every third case; here none) fell back to CGAL under an
+// earlier, stricter arc check. The same loops as CGAL's, exact, no fallback.
+TEST(ArcOffset, DeepErosionsMatchCgal) {
+  int compared = 0;
+  for (const int c : {64, 78, 97, 105, 108, 112, 116, 117, 139}) {
+    SCOPED_TRACE(quell_test::trace("deep erosion", 1000, c));
+    std::mt19937 rng(1000 + static_cast<std::uint32_t>(c));
+    std::vector<double> angles;
+    for (int i = 0; i < 5 + c % 40; ++i) angles.push_back(quell_test::uniform(rng, 0.0, kTwoPi));
+    std::sort(angles.begin(), angles.end());
+    angles.erase(
+        std::unique(angles.begin(), angles.end(), [](double a, double b) { return b - a < 1e-3; }),
+        angles.end());
+    Ring outer;
+    for (const double a : angles)
+      outer.emplace_back(Point(0.05, 0.02) +
+                         quell_test::uniform(rng, 0.02, 0.05) * Point(std::cos(a), std::sin(a)));
+    const Polygon p = Polygon::make(outer);
+    const double tol = std::array<double, 4>{1e-5, 1e-6, 1e-7, 4e-8}[c % 4];
+    for (double d = -quell_test::uniform(rng, 0.0005, 0.003);;
+         d -= quell_test::uniform(rng, 0.0005, 0.004)) {
+      SCOPED_TRACE("d = " + std::to_string(d));
+      const auto cgal = offset_polygon(p, d);
+      if (cgal.empty()) break;
+      detail::ArcOffsetReport report;
+      const auto loops = detail::arc_offset_polygon(p, d, tol, {}, &report);
+      ASSERT_FALSE(report.fell_back) << report.reason;
+      expect_same_as_cgal(loops, cgal, 1e-6);
+      EXPECT_LT(worst_exact_error(p, loops, std::abs(d)), 1e-9);
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 40);
 }
 
 // The benchmark's 500-vertex polygon (bench/bench_planner.cpp): ring 0 of its pocket.

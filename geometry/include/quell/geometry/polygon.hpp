@@ -91,8 +91,9 @@ enum class PocketRings {
   /// vertices, junctions computed exactly). Each loop is checked against Clipper's polyline
   /// (junctions within chord_tolerance_m + 10 nm of it, or that over sin(a / 2) where two
   /// distant features cross at an angle a, as Clipper's chords cross off the true point; lines
-  /// and arcs in its direction; same orientation; area within 2 (chord_tolerance_m + 10 nm)
-  /// times its perimeter); a ring that fails a check is computed by CGAL as in kAllArcs.
+  /// and arcs in its direction, but for chords near a junction; same orientation; area within
+  /// 2 (chord_tolerance_m + 10 nm) times its perimeter); a ring that fails a check is
+  /// computed by CGAL as in kAllArcs.
   /// Rings k >= 1 (roughing) by Clipper, their round corners as chords within
   /// chord_tolerance_m. The default: about as fast as kAllPolylines.
   kArcFinishPolylineInner,
