@@ -236,7 +236,7 @@ const bool r5 = quell::bench::register_ratio(
     {"BM_PathIndexClosestRandom10k", "BM_Baseline_PathClosest10k",
      "grid nearest point (queries in random order) vs Path::closest (time per item)"});
 
-const bool r9 = quell::bench::register_ratio(
+const bool r11 = quell::bench::register_ratio(
     {"BM_PathIndexBuild10k", "BM_PathIndexClosestRandom10k",
      "building the 10k-segment index vs answering 10k random queries with it"});
 
