@@ -103,12 +103,15 @@ std::vector<Case> si_cases(quell::shaping::BandSolver solver, int* fast) {
   return c;
 }
 
-std::vector<Case> fs_cases() {
+// The FS grid with the given solver; *fast counts the designs the active-set path answered.
+std::vector<Case> fs_cases(quell::shaping::BandSolver solver, int* fast) {
   std::vector<Case> c;
   for (double w : {0.1, 0.3, 0.6})
     for (double z : {0.0, 0.1})
       c.push_back([=] {
-        return quell::shaping::solve_fs(1.0 - w / 2, 1.0 + w / 2, z, 0.05, 9).has_value();
+        const auto r = quell::shaping::solve_fs(1.0 - w / 2, 1.0 + w / 2, z, 0.05, 9, solver);
+        if (r && r->active_set) ++*fast;
+        return r.has_value();
       });
   return c;
 }
@@ -145,18 +148,23 @@ std::vector<Case> ls_qp_cases(bool slsqp) {
   return c;
 }
 
-std::vector<Case> negative_limited_cases(bool limited) {
+// Negative EI with (limited) and without a 50% limit at 5, 7, 9 Hz; *fast counts the limited
+// designs the active-set path answered.
+std::vector<Case> negative_limited_cases(bool limited, quell::shaping::BandSolver solver,
+                                         int* fast) {
   std::vector<Case> c;
   for (double f_hi : {5.0, 7.0, 9.0})
     for (double z : {0.0, 0.05})
       c.push_back([=] {
         const std::vector<quell::shaping::ModeLimit> lim{{f_hi, 0.0, 0.5}};
-        return limited ? quell::shaping::solve_negative_limited(quell::shaping::NegativeKind::kEi,
-                                                                1.0, z, 1.0, 0.05, lim)
-                             .has_value()
-                       : quell::shaping::solve_negative(quell::shaping::NegativeKind::kEi, 1.0, z,
-                                                        1.0, 0.05)
-                             .has_value();
+        if (!limited)
+          return quell::shaping::solve_negative(quell::shaping::NegativeKind::kEi, 1.0, z, 1.0,
+                                                0.05)
+              .has_value();
+        const auto r = quell::shaping::solve_negative_limited(quell::shaping::NegativeKind::kEi,
+                                                              1.0, z, 1.0, 0.05, lim, solver);
+        if (r && r->solver == "active-set") ++*fast;
+        return r.has_value();
       });
   return c;
 }
@@ -190,8 +198,18 @@ void BM_Design_Si(benchmark::State& s) {
 void BM_Design_Si_Slsqp(benchmark::State& s) {
   si_grid(s, quell::shaping::BandSolver::kSlsqp);
 }
+// "fast_share": the fraction of the 6 designs the active-set path answered (per iteration).
+void fs_grid(benchmark::State& s, quell::shaping::BandSolver solver) {
+  int fast = 0;
+  run_grid(s, fs_cases(solver, &fast));
+  s.counters["fast_share"] =
+      static_cast<double>(fast) / (6.0 * static_cast<double>(s.iterations()));
+}
 void BM_Design_Fs(benchmark::State& s) {
-  run_grid(s, fs_cases());
+  fs_grid(s, quell::shaping::BandSolver::kFast);
+}
+void BM_Design_Fs_Slsqp(benchmark::State& s) {
+  fs_grid(s, quell::shaping::BandSolver::kSlsqp);
 }
 void BM_Design_Ls(benchmark::State& s) {
   run_grid(s, ls_cases());
@@ -202,11 +220,21 @@ void BM_Ls_Qp(benchmark::State& s) {
 void BM_Ls_Slsqp(benchmark::State& s) {
   run_grid(s, ls_qp_cases(true));
 }
+void negative_limited_grid(benchmark::State& s, bool limited, quell::shaping::BandSolver solver) {
+  int fast = 0;
+  run_grid(s, negative_limited_cases(limited, solver, &fast));
+  if (limited)
+    s.counters["fast_share"] =
+        static_cast<double>(fast) / (6.0 * static_cast<double>(s.iterations()));
+}
 void BM_Design_NegEi_Limited(benchmark::State& s) {
-  run_grid(s, negative_limited_cases(true));
+  negative_limited_grid(s, true, quell::shaping::BandSolver::kFast);
+}
+void BM_Design_NegEi_Limited_Slsqp(benchmark::State& s) {
+  negative_limited_grid(s, true, quell::shaping::BandSolver::kSlsqp);
 }
 void BM_Design_NegEi_Unlimited(benchmark::State& s) {
-  run_grid(s, negative_limited_cases(false));
+  negative_limited_grid(s, false, quell::shaping::BandSolver::kFast);
 }
 
 void BM_Design_ClosedForms(benchmark::State& s) {
@@ -253,11 +281,13 @@ BENCHMARK(BM_Design_ThreeModeZvdDirect)->Unit(benchmark::kMillisecond);
 // Each case's time is its best over the iterations; three give a stable per-case median.
 BENCHMARK(BM_Design_Si)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_Design_Si_Slsqp)->Unit(benchmark::kMillisecond)->Iterations(3);
-BENCHMARK(BM_Design_Fs)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_Design_Fs)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_Design_Fs_Slsqp)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_Design_Ls)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Ls_Qp)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Ls_Slsqp)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Design_NegEi_Limited)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_Design_NegEi_Limited)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_Design_NegEi_Limited_Slsqp)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_Design_NegEi_Unlimited)->Unit(benchmark::kMillisecond);
 
 const bool r1 =
@@ -273,8 +303,14 @@ const bool r4 = quell::bench::register_ratio(
     {"BM_Design_Si/iterations:3", "BM_Design_Ei1_Warm",
      "SI grid (SLSQP + exchange) vs the damped EI grid (square Newton)"});
 const bool r5 = quell::bench::register_ratio(
-    {"BM_Design_NegEi_Limited/iterations:1", "BM_Design_NegEi_Unlimited",
+    {"BM_Design_NegEi_Limited/iterations:3", "BM_Design_NegEi_Unlimited",
      "negative EI with a 50% limit at a high mode vs without (same grid)"});
+const bool r8 = quell::bench::register_ratio(
+    {"BM_Design_Fs/iterations:3", "BM_Design_Fs_Slsqp/iterations:1",
+     "FS grid: active set of samples (SLSQP fallback) vs SLSQP only, same problems"});
+const bool r9 = quell::bench::register_ratio(
+    {"BM_Design_NegEi_Limited/iterations:3", "BM_Design_NegEi_Limited_Slsqp/iterations:1",
+     "limited negative EI: active set (SLSQP fallback) vs SLSQP only, same problems"});
 const bool r6 = quell::bench::register_ratio(
     {"BM_Ls_Qp", "BM_Ls_Slsqp", "ls grid: exact active-set QP vs SLSQP on the same problems"});
 const bool r3 =

@@ -339,6 +339,92 @@ std::optional<BandShaper> si_active(std::size_t n, double f_m, double zeta, doub
   return si_active_from(n, f_m, zeta, vtol, lo, hi, st, true, true);
 }
 
+// The FS fast path for n impulses from `state`: the samples are finitely many constraints, so
+// an active set of them (V = vtol, held as equations with unity gain) fixes the optimum; with
+// as many rows as unknowns it is a vertex (solve_active_set). First rows: the two band edges
+// and (`humps`) the local maxima of the start's sampled curve that reach vtol / 2 (the largest
+// when they are too many). Then as an active-set method: the row with a negative multiplier
+// (that sample would rather sit below vtol) leaves, the most violated sample joins, until every
+// sample holds (<= vtol + 1e-11) with positive amplitudes, ordered times, every multiplier
+// >= 0 and no extra impulse that would shorten it (no_impulse_helps, the samples as edge
+// rows). Empty when it does not settle so (a repeated set, a failed solve, more rows than
+// unknowns); the caller then falls back to SLSQP.
+std::optional<BandShaper> fs_active_from(std::size_t n, double f_m, double zeta, double vtol,
+                                         const std::vector<VibrationLimit>& samples,
+                                         SquareState state, bool humps) {
+  constexpr double kSlack = 1e-11;
+  std::vector<double> v(samples.size());
+  auto curve = [&](const ImpulseSequence& seq) {
+    for (std::size_t k = 0; k < samples.size(); ++k)
+      v[k] = residual_vibration(seq, samples[k].ratio * f_m, zeta);
+  };
+  curve(sequence_of(state));
+  const std::size_t cap = 2 * n - 2;  // sample rows beside unity gain: at most unknowns - 1
+  std::vector<std::size_t> active{0, v.size() - 1};  // the band edges, and the humps
+  for (std::size_t k = 1; k + 1 < v.size() && humps; ++k)
+    if (v[k] >= 0.5 * vtol && v[k] >= v[k - 1] && v[k] >= v[k + 1]) active.push_back(k);
+  if (active.size() > cap) {
+    std::sort(active.begin(), active.end(),
+              [&](std::size_t a, std::size_t b) { return v[a] > v[b]; });
+    active.resize(cap);
+  }
+  std::vector<std::vector<std::size_t>> seen;  // active sets tried: a repeat is a cycle
+  for (int round = 0; round < 16; ++round) {
+    std::sort(active.begin(), active.end());
+    if (std::find(seen.begin(), seen.end(), active) != seen.end()) return std::nullopt;
+    seen.push_back(active);
+    ActiveSetProblem p;
+    p.equalities.impulses = n;
+    p.equalities.at_model = ModelCondition::kNone;
+    for (const std::size_t k : active) p.at_level.push_back(samples[k]);
+    p.max_iterations = 20;
+    auto sol = solve_active_set(p, f_m, zeta, state);
+    if (!sol || !positive_and_ordered(sol->state)) return std::nullopt;
+    state = sol->state;
+    // Rows: unity gain, then the active samples.
+    double worst = -1e-9;
+    std::size_t drop = active.size();
+    for (std::size_t j = 0; j < active.size(); ++j)
+      if (sol->multipliers[1 + j] < worst) {
+        worst = sol->multipliers[1 + j];
+        drop = j;
+      }
+    if (drop < active.size()) {
+      active.erase(active.begin() + static_cast<std::ptrdiff_t>(drop));
+      continue;
+    }
+    const ImpulseSequence seq = sequence_of(state);
+    curve(seq);
+    std::size_t add = v.size();
+    for (std::size_t k = 0; k < v.size(); ++k)
+      if (v[k] > vtol + kSlack && (add == v.size() || v[k] > v[add])) add = k;
+    if (add == v.size()) {
+      if (!no_impulse_helps(seq, *sol, p.at_level, f_m, zeta, vtol)) return std::nullopt;
+      BandShaper out;
+      out.sequence = seq;
+      out.peak_in_band = *std::max_element(v.begin(), v.end());
+      out.objective = seq.duration_s();
+      out.exchange_rounds = round + 1;
+      out.active_set = true;
+      return out;
+    }
+    if (active.size() >= cap) return std::nullopt;
+    active.push_back(add);
+  }
+  return std::nullopt;
+}
+
+// fs_active_from each of the SLSQP path's starts for n impulses (starts()), first with the
+// edges and the start's humps as the first rows, then with the edges only; the first that
+// settles wins.
+std::optional<BandShaper> fs_active(std::size_t n, double f_m, double zeta, double vtol,
+                                    const std::vector<VibrationLimit>& samples) {
+  for (const SquareState& s : starts(n, f_m, vtol, samples.front().ratio, samples.back().ratio))
+    for (const bool humps : {true, false})
+      if (auto r = fs_active_from(n, f_m, zeta, vtol, samples, s, humps)) return r;
+  return std::nullopt;
+}
+
 }  // namespace
 
 int si_tree_humps(double insensitivity, double zeta) {
@@ -459,7 +545,7 @@ Expected<BandShaper> solve_si_widest(double frequency_hz, double zeta, double vt
 }
 
 Expected<BandShaper> solve_fs(double f_lo_hz, double f_hi_hz, double zeta, double vtol,
-                              std::size_t samples) {
+                              std::size_t samples, BandSolver solver) {
   constexpr const char* kWhere = "shaping::solve_fs";
   check_band(kWhere, f_lo_hz, f_hi_hz);
   require_damping(kWhere, "zeta", zeta);
@@ -470,7 +556,18 @@ Expected<BandShaper> solve_fs(double f_lo_hz, double f_hi_hz, double zeta, doubl
   const int first = impulse_rule(hi - lo, vtol);
   std::optional<BandShaper> best;
   std::string reasons;
-  for (int n = std::max(2, first - 1); n <= std::min(8, first + 1); ++n) {
+  if (solver == BandSolver::kFast) {
+    // The active-set path at the rule's impulse count; instead of also trying one impulse
+    // fewer and one more, the multipliers show that no extra impulse would help
+    // (no_impulse_helps). When it finds nothing verified the whole design goes to SLSQP.
+    if (auto r = fs_active(static_cast<std::size_t>(first), f_m, zeta, vtol,
+                           grid(lo, hi, zeta, vtol, samples))) {
+      best = std::move(*r);
+      best->tree_impulses = first;
+    }
+  }
+  const bool fast = best.has_value();
+  for (int n = std::max(2, first - 1); n <= std::min(8, first + 1) && !fast; ++n) {
     const ConstrainedProblem p =
         band_problem(static_cast<std::size_t>(n), grid(lo, hi, zeta, vtol, samples));
     std::optional<ConstrainedSolution> found;

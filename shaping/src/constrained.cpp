@@ -625,4 +625,87 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
   return sol;
 }
 
+namespace {
+
+// The partial-sum rows of an active-set problem: each bound a valid partial sum.
+// (solve_min_length_active checks the same inline.)
+void check_partial_sums(const char* where, const ActiveSetProblem& problem) {
+  for (const ActivePartialSum& b : problem.partial_sums) {
+    if (!(b.last + 1 < problem.equalities.impulses))
+      fail_input(where, "partial_sums.last = " + std::to_string(b.last) + " must be < " +
+                            std::to_string(problem.equalities.impulses - 1));
+    if (!(b.sign == 1.0 || b.sign == -1.0))
+      fail_input(where, "partial_sums.sign = " + format_number(b.sign) + " must be +1 or -1");
+    require_positive(where, "partial_sums.bound", b.bound);
+  }
+}
+
+}  // namespace
+
+Expected<ActiveSetSolution> solve_active_set(const ActiveSetProblem& problem, double frequency_hz,
+                                             double zeta, const SquareState& start) {
+  constexpr const char* kWhere = "shaping::solve_active_set";
+  const SquareProblem& eqp = problem.equalities;
+  check_free_amplitude_problem(kWhere, frequency_hz, zeta, eqp, problem.at_level, "at_level");
+  check_partial_sums(kWhere, problem);
+  require_in_range(kWhere, "max_iterations", problem.max_iterations, 1, true, 1000, true);
+  const std::size_t rows =
+      equation_count(eqp) + problem.at_level.size() + problem.partial_sums.size();
+  const std::size_t unknowns = unknown_count(eqp);
+  if (rows > unknowns)
+    fail_input(kWhere, "the active set has " + std::to_string(rows) + " rows for " +
+                           std::to_string(unknowns) + " unknowns; at most as many are solvable");
+  if (rows < unknowns) return solve_min_length_active(problem, frequency_hz, zeta, start);
+
+  ActiveRows ar;
+  ar.p = &problem;
+  ar.zeta = zeta;
+  ar.n = eqp.impulses;
+  ar.m = unknowns;
+  ar.ke = equation_count(eqp);
+  ar.kl = problem.at_level.size();
+  ar.kp = problem.partial_sums.size();
+  ar.level_vectors = vector_problem(ar.n, problem.at_level);
+  const auto m = static_cast<Eigen::Index>(unknowns);
+  const std::vector<double> packed = pack_state(eqp, start, frequency_hz);
+  Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(packed.data(), m);
+  Eigen::VectorXd g, gp;
+  RowMatrix jac, jp;
+  ActiveSetSolution sol;
+  // Newton on the square system, backtracking on |g|.
+  for (int it = 0;; ++it) {
+    ar.eval(x, g, jac);
+    ++sol.jacobian_evaluations;
+    if (!g.allFinite() || !jac.allFinite())
+      return no_solution("the active rows are not finite at the point");
+    if (g.lpNorm<Eigen::Infinity>() <= 1e-13 || it >= problem.max_iterations) break;
+    const Eigen::VectorXd step = jac.partialPivLu().solve(-g);
+    if (!step.allFinite()) return no_solution("the active rows' Jacobian is singular");
+    const double norm0 = g.norm();
+    double lambda = 1.0;
+    for (; lambda > 1e-3; lambda *= 0.5) {
+      ar.eval(x + lambda * step, gp, jp);
+      ++sol.jacobian_evaluations;
+      if (gp.allFinite() && gp.norm() < norm0) break;
+    }
+    if (!(lambda > 1e-3)) break;
+    x += lambda * step;
+    ++sol.iterations;
+  }
+  sol.max_equation_error = g.lpNorm<Eigen::Infinity>();
+  if (!(sol.max_equation_error <= 1e-12))
+    return no_solution("Newton on the vertex did not converge (constraint error " +
+                       format_number(sol.max_equation_error) + ")");
+  const Eigen::FullPivLU<Eigen::MatrixXd> lu(jac.transpose());
+  if (!lu.isInvertible()) return no_solution("the active rows' Jacobian is singular at the vertex");
+  Eigen::VectorXd grad_f = Eigen::VectorXd::Zero(m);
+  grad_f(static_cast<Eigen::Index>(2 * ar.n - 2)) = 1.0;  // tau_n's column
+  const Eigen::VectorXd mu = lu.solve(-grad_f);
+  sol.max_stationarity = (grad_f + jac.transpose() * mu).lpNorm<Eigen::Infinity>();
+  sol.objective = x(static_cast<Eigen::Index>(2 * ar.n - 2));
+  sol.multipliers.assign(mu.data(), mu.data() + m);
+  sol.state = unpack_state(eqp, std::vector<double>(x.data(), x.data() + m), frequency_hz);
+  return sol;
+}
+
 }  // namespace quell::shaping

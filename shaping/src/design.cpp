@@ -314,6 +314,7 @@ Expected<Shaper> design(Family family, const ShaperSpec& spec_in) {
         return no_solution(std::string(to_string(family)) + ": " + solved.error().reason);
       out.sequence = solved->sequence;
       out.method = Method::kSolved;
+      out.solver = solved->solver;
       break;
     }
     case Family::kSi:
@@ -330,7 +331,7 @@ Expected<Shaper> design(Family family, const ShaperSpec& spec_in) {
         return no_solution(std::string(to_string(family)) + ": " + solved.error().reason);
       out.sequence = solved->sequence;
       out.method = Method::kSolved;
-      if (family == Family::kSi) out.solver = solved->active_set ? "active-set" : "slsqp";
+      if (family != Family::kLs) out.solver = solved->active_set ? "active-set" : "slsqp";
       if (family == Family::kSi && spec.max_length_s)
         out.spec.insensitivity = (solved->band_high_hz - solved->band_low_hz) / f;
       break;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <optional>
 #include <string>
@@ -118,8 +119,187 @@ Expected<NegativeSolution> finish(const SquareProblem& p, const SquareSolution& 
       if (partial > peak * (1 + 1e-12)) return no_solution("a partial sum exceeds the peak P");
     }
   }
-  NegativeSolution out{seq, s.state.zero_ratios, s.max_equation_error, s.newton_iterations};
+  NegativeSolution out{seq, s.state.zero_ratios, s.max_equation_error, s.newton_iterations, {}};
   return out;
+}
+
+// Partial sums A_1 + ... + A_{j+1} of a sequence's amplitudes, j = 0..n-2 (the last sum is
+// the unity gain).
+std::vector<double> partial_sums(const std::vector<Impulse>& imps) {
+  std::vector<double> out;
+  double sum = 0.0;
+  for (std::size_t j = 0; j + 1 < imps.size(); ++j) out.push_back(sum += imps[j].amplitude);
+  return out;
+}
+
+// Newton iterations per active set: a right set converges in a few; a wrong one is dropped.
+constexpr int kIterations = 20;
+
+// The rows of the limited negative shaper's active set beside the family's equations (always
+// held): limits at their level (indices into the limits) and partial sums at +-P.
+struct LimitedRows {
+  std::vector<std::size_t> limits;
+  std::vector<ActivePartialSum> sums;
+};
+
+// One run of the active-set loop of the limited negative shaper from `state`: solve, let the
+// row with a negative multiplier leave, let the most violated limit or partial sum join, until
+// a point meets every limit (<= level + 1e-11) and partial sum (|sum| <= P (1 + 1e-12)) with
+// ordered times and every inequality row's multiplier >= 0. `rows` is left at the settled
+// set. Empty when it does not settle (a repeated set, a failed solve, too many rows).
+std::optional<ActiveSetSolution> limited_active_from(const SquareProblem& family,
+                                                     const std::vector<VibrationLimit>& limits,
+                                                     double peak, double frequency_hz, double zeta,
+                                                     SquareState state, LimitedRows& rows) {
+  const std::size_t ke = equation_count(family), m = unknown_count(family);
+  std::vector<std::size_t>& lim = rows.limits;
+  std::vector<ActivePartialSum>& sums = rows.sums;
+  std::vector<std::pair<std::vector<std::size_t>, std::vector<double>>> seen;  // cycle check
+  for (int round = 0; round < 12; ++round) {
+    std::vector<double> key;
+    for (const ActivePartialSum& b : sums) key.push_back(b.sign * static_cast<double>(b.last + 1));
+    std::sort(lim.begin(), lim.end());
+    std::sort(key.begin(), key.end());
+    if (std::find(seen.begin(), seen.end(), std::pair{lim, key}) != seen.end()) return std::nullopt;
+    seen.emplace_back(lim, key);
+    if (ke + lim.size() + sums.size() > m) return std::nullopt;
+    ActiveSetProblem p;
+    p.equalities = family;
+    for (const std::size_t i : lim) p.at_level.push_back(limits[i]);
+    p.partial_sums = sums;
+    p.max_iterations = kIterations;
+    auto sol = solve_active_set(p, frequency_hz, zeta, state);
+    if (!sol) return std::nullopt;
+    const auto& imps = sol->state.impulses;
+    for (std::size_t i = 1; i < imps.size(); ++i)
+      if (!(imps[i].time_s > imps[i - 1].time_s)) return std::nullopt;
+    for (const double r : sol->state.zero_ratios)
+      if (!(r > 0.0)) return std::nullopt;
+    state = sol->state;
+    // Multipliers: the family's equations, then the limits, then the partial sums.
+    double worst = -1e-9;
+    std::size_t drop = lim.size() + sums.size();
+    for (std::size_t j = 0; j < lim.size() + sums.size(); ++j)
+      if (sol->multipliers[ke + j] < worst) {
+        worst = sol->multipliers[ke + j];
+        drop = j;
+      }
+    if (drop < lim.size()) {
+      lim.erase(lim.begin() + static_cast<std::ptrdiff_t>(drop));
+      continue;
+    }
+    if (drop < lim.size() + sums.size()) {
+      sums.erase(sums.begin() + static_cast<std::ptrdiff_t>(drop - lim.size()));
+      continue;
+    }
+    // The most violated constraint the rows leave out, in relative terms.
+    const ImpulseSequence seq(imps);
+    double excess = 0.0;
+    std::optional<std::size_t> add_limit;
+    std::optional<ActivePartialSum> add_sum;
+    for (std::size_t i = 0; i < limits.size(); ++i) {
+      const double e = residual_vibration(seq, limits[i].ratio * frequency_hz, limits[i].zeta) /
+                           limits[i].level -
+                       1.0;
+      if (e > std::max(excess, 1e-11 / limits[i].level)) {
+        excess = e;
+        add_limit = i;
+        add_sum.reset();
+      }
+    }
+    const std::vector<double> ps = partial_sums(imps);
+    for (std::size_t j = 0; j < ps.size(); ++j) {
+      const double e = std::abs(ps[j]) / peak - 1.0;
+      if (e > std::max(excess, 1e-12)) {
+        excess = e;
+        add_sum = ActivePartialSum{j, ps[j] > 0.0 ? 1.0 : -1.0, peak};
+        add_limit.reset();
+      }
+    }
+    if (!add_limit && !add_sum) return std::move(*sol);
+    if (add_limit) lim.push_back(*add_limit);
+    if (add_sum) sums.push_back(*add_sum);
+  }
+  return std::nullopt;
+}
+
+// The fast path of solve_negative_limited: the active-set loop (limited_active_from) from
+// the unlimited shaper, its first rows the violated limits at their level and a subset of the
+// partial sums the unlimited shaper holds at +-P. Every subset the unknowns leave room for is
+// tried straight at the levels asked and the shortest settled shaper wins; only when none
+// settles is each subset held along a path of levels, moved geometrically from what the
+// unlimited shaper leaves at each limit (t = 0, where it solves the rows) to the level asked
+// (t = 1), then the loop at t = 1 (Newton straight onto a vertex far from the start diverges;
+// the report's 7 Hz example needs this path).
+std::optional<ActiveSetSolution> limited_active(const SquareProblem& family,
+                                                const std::vector<VibrationLimit>& limits,
+                                                double peak, double frequency_hz, double zeta,
+                                                const SquareState& free) {
+  const ImpulseSequence seq(free.impulses);
+  LimitedRows first;
+  std::vector<double> from(limits.size());
+  for (std::size_t i = 0; i < limits.size(); ++i) {
+    from[i] = residual_vibration(seq, limits[i].ratio * frequency_hz, limits[i].zeta);
+    if (from[i] > limits[i].level) first.limits.push_back(i);
+  }
+  const std::vector<double> ps = partial_sums(free.impulses);
+  for (std::size_t j = 0; j < ps.size(); ++j)
+    if (std::abs(ps[j]) >= peak * (1.0 - 1e-9))
+      first.sums.push_back({j, ps[j] > 0.0 ? 1.0 : -1.0, peak});
+  const std::size_t count = equation_count(family) + first.limits.size() + first.sums.size();
+  // Every subset of those partial sums the unknowns leave room for, the largest first (the
+  // problem is not convex: from one first set the loop follows one local optimum, and the
+  // SLSQP path it replaces keeps the shortest of several starts).
+  std::vector<LimitedRows> tries;
+  const std::size_t room =
+      std::min(first.sums.size(),
+               unknown_count(family) - std::min(unknown_count(family), count - first.sums.size()));
+  const std::size_t k = first.sums.size();
+  for (std::size_t size = room + 1; size-- > 1;)
+    for (std::size_t mask = 0; mask < (std::size_t{1} << k); ++mask) {
+      if (static_cast<std::size_t>(std::popcount(mask)) != size) continue;
+      LimitedRows r{first.limits, {}};
+      for (std::size_t j = 0; j < k; ++j)
+        if ((mask >> j) & 1U) r.sums.push_back(first.sums[j]);
+      tries.push_back(std::move(r));
+    }
+  // Straight to the levels asked from every first set; then each first set held along the
+  // path to them (steps in t halved after a failure, empty below 1/64) and the loop at the end.
+  std::optional<ActiveSetSolution> best;
+  for (const LimitedRows& rows0 : tries) {
+    LimitedRows rows = rows0;
+    auto sol = limited_active_from(family, limits, peak, frequency_hz, zeta, free, rows);
+    if (sol && (!best || sol->objective < best->objective)) best = std::move(sol);
+  }
+  if (best) return best;
+  for (const LimitedRows& rows0 : tries) {
+    ActiveSetProblem p;
+    p.equalities = family;
+    for (const std::size_t i : rows0.limits) p.at_level.push_back(limits[i]);
+    p.partial_sums = rows0.sums;
+    SquareState state = free;
+    double t = 0.0, step = 0.25;
+    while (t < 1.0 && step >= 1.0 / 64) {
+      const double next = std::min(1.0, t + step);
+      for (std::size_t j = 0; j < rows0.limits.size(); ++j) {
+        const std::size_t i = rows0.limits[j];
+        p.at_level[j].level = from[i] * std::pow(limits[i].level / from[i], next);
+      }
+      auto sol = solve_active_set(p, frequency_hz, zeta, state);
+      if (!sol) {
+        step *= 0.5;
+        continue;
+      }
+      state = sol->state;
+      t = next;
+      step = std::min(0.5, 2.0 * step);
+    }
+    if (t < 1.0) continue;
+    LimitedRows rows = rows0;
+    if (auto sol = limited_active_from(family, limits, peak, frequency_hz, zeta, state, rows))
+      return sol;
+  }
+  return std::nullopt;
 }
 
 }  // namespace
@@ -240,7 +420,8 @@ Expected<NegativeSolution> solve_negative(NegativeKind kind, double frequency_hz
 
 Expected<NegativeSolution> solve_negative_limited(NegativeKind kind, double frequency_hz,
                                                   double zeta, double peak, double vtol,
-                                                  const std::vector<ModeLimit>& limits) {
+                                                  const std::vector<ModeLimit>& limits,
+                                                  BandSolver solver) {
   constexpr const char* kWhere = "shaping::solve_negative_limited";
   for (std::size_t i = 0; i < limits.size(); ++i) {
     const std::string at = "limits[" + std::to_string(i) + "]";
@@ -268,6 +449,27 @@ Expected<NegativeSolution> solve_negative_limited(NegativeKind kind, double freq
   for (const ModeLimit& l : limits)
     c.limits.push_back({l.frequency_hz / frequency_hz, l.zeta, l.level});
   c.peak = peak;
+  auto verified = [&](const SquareState& state, double error,
+                      const char* by) -> Expected<NegativeSolution> {
+    auto out = finish(p, SquareSolution{state, error, 0}, frequency_hz, zeta, peak, true);
+    if (!out) return no_solution("with the vibration limits: " + out.error().reason);
+    for (const double s : partial_sums(out->sequence.impulses()))
+      if (s < -peak * (1 + 1e-12))
+        return no_solution("with the vibration limits: a partial sum is below -P");
+    for (const ModeLimit& l : limits)
+      if (residual_vibration(out->sequence, l.frequency_hz, l.zeta) > l.level + 1e-9)
+        return no_solution("with the vibration limits: the limit at " +
+                           format_number(l.frequency_hz) + " Hz is missed");
+    out->solver = by;
+    return out;
+  };
+  if (solver == BandSolver::kFast) {
+    SquareState start;
+    start.impulses = free->sequence.impulses();
+    start.zero_ratios = free->zero_ratios;
+    if (auto a = limited_active(p, c.limits, peak, frequency_hz, zeta, start))
+      if (auto out = verified(a->state, a->max_equation_error, "active-set")) return out;
+  }
   // The problem is not convex: from the unlimited shaper SLSQP can stop in a longer local
   // optimum (negei P = 1, 7 Hz limit: +8.6% instead of the report's +6%). Starts with the
   // interior amplitudes scaled down lead into the other basins; the shortest verified wins.
@@ -289,15 +491,7 @@ Expected<NegativeSolution> solve_negative_limited(NegativeKind kind, double freq
       }
     }
   if (!best) return no_solution("with the vibration limits: " + reason);
-  const Expected<ConstrainedSolution> sol = std::move(*best);
-  const SquareSolution as_square{sol->state, sol->max_violation, 0};
-  auto out = finish(p, as_square, frequency_hz, zeta, peak, true);
-  if (!out) return no_solution("with the vibration limits: " + out.error().reason);
-  for (const ModeLimit& l : limits)
-    if (residual_vibration(out->sequence, l.frequency_hz, l.zeta) > l.level + 1e-9)
-      return no_solution("with the vibration limits: the limit at " +
-                         format_number(l.frequency_hz) + " Hz is missed");
-  return out;
+  return verified(best->state, best->max_violation, "slsqp");
 }
 
 Expected<NegativeSolution> solve_umzv(double frequency_hz, double zeta) {

@@ -322,13 +322,22 @@ TEST(Cli, BandAndLimitedDesignsEndToEnd) {
   EXPECT_NEAR(l["impulses"][2]["amplitude"].get<double>(), 1.82, 0.006);
   EXPECT_DOUBLE_EQ(l["limits"][0]["frequency_hz"].get<double>(), 7.0);
   EXPECT_DOUBLE_EQ(l["limits"][0]["level"].get<double>(), 0.5);
-  EXPECT_FALSE(l.contains("solver"));  // one solver: no detail
+  EXPECT_EQ(l["solver"], "active-set");  // the limited fast path answered (docs/shapers.md)
+  const CliRun free = quell("shaper design negei --freq 1 --json");
+  ASSERT_EQ(free.code, 0) << free.err;
+  EXPECT_FALSE(json::parse(free.out).contains("solver"));  // the square solver only
 
   const CliRun fs = quell("shaper design fs --band 1.6:2.4 --samples 7 --json");
   ASSERT_EQ(fs.code, 0) << fs.err;
   const json f = json::parse(fs.out);
   EXPECT_DOUBLE_EQ(f["modes"][0]["frequency_hz"].get<double>(), 2.0);
   EXPECT_EQ(f["samples"], 7);
+  ASSERT_TRUE(f.contains("solver"));
+  EXPECT_TRUE(f["solver"] == "active-set" || f["solver"] == "slsqp") << f["solver"];
+  // The bench grid's width-0.3 band at 2 Hz (9 samples): one the fast path answers.
+  const CliRun fs3 = quell("shaper design fs --band 1.7:2.3 --json");
+  ASSERT_EQ(fs3.code, 0) << fs3.err;
+  EXPECT_EQ(json::parse(fs3.out)["solver"], "active-set");
 
   const CliRun ls = quell("shaper design ls --band 1.6:2.4 --grid 6 --duration 0.6 --json");
   ASSERT_EQ(ls.code, 0) << ls.err;

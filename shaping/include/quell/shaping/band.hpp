@@ -41,7 +41,9 @@ std::optional<ImpulseSequence> si_fit(double frequency_hz, double zeta, double v
 /// solve_min_length_active) from the SLSQP path's starts, the active set grown and shrunk
 /// from the band check and the multipliers' signs; SLSQP when that path finds no verified
 /// shaper. kSlsqp: SLSQP only (the cross-check, and the benchmark's baseline). Both return
-/// shapers verified against the whole band. (FS and LS have one solver each.)
+/// shapers verified against the whole band. FS takes the same choice: kFast is the active set
+/// of samples (a vertex when as many bind as there are unknowns), kSlsqp SLSQP from several
+/// starts and impulse counts. (LS has one solver.)
 enum class BandSolver { kFast, kSlsqp };
 
 struct BandShaper {
@@ -52,7 +54,7 @@ struct BandShaper {
   double objective = 0.0;     ///< length in s (SI, FS) or mean V^2 (LS)
   int tree_impulses = 0;      ///< SI: the report's tree (V = 0.05) or the EI-count rule
   int exchange_rounds = 0;    ///< SI: rounds until the band held
-  /// SI: true when the active-set KKT Newton found the shaper, false when SLSQP did.
+  /// SI, FS: true when the active-set KKT Newton found the shaper, false when SLSQP did.
   bool active_set = false;
 };
 
@@ -69,9 +71,10 @@ Expected<BandShaper> solve_si(double frequency_hz, double zeta, double vtol, dou
 Expected<BandShaper> solve_si_widest(double frequency_hz, double zeta, double vtol,
                                      double max_length_s);
 
-/// FS shaper over [f_lo_hz, f_hi_hz] with `samples` (>= 2) sample frequencies.
+/// FS shaper over [f_lo_hz, f_hi_hz] with `samples` (>= 2) sample frequencies. Verified at
+/// every sample (V <= vtol), positive amplitudes, ordered times, whichever solver answered.
 Expected<BandShaper> solve_fs(double f_lo_hz, double f_hi_hz, double zeta, double vtol,
-                              std::size_t samples);
+                              std::size_t samples, BandSolver solver = BandSolver::kFast);
 
 /// LS shaper: `impulses` (>= 2) on [0, duration_s], `samples` (>= 2) over the band.
 Expected<BandShaper> solve_ls(double f_lo_hz, double f_hi_hz, double zeta, std::size_t impulses,

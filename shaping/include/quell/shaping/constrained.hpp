@@ -114,6 +114,17 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
                                                     double frequency_hz, double zeta,
                                                     const SquareState& start);
 
+/// The active-set fast path for any row count below or at the unknown count: with fewer rows
+/// than unknowns, solve_min_length_active; with as many (a vertex: the rows alone fix the
+/// point, as when discrete band samples or partial sums bind), Newton on the rows from `start`
+/// (backtracking on |g|) and the multipliers from the square system J^T mu = -grad tau_n.
+/// Same rows, multiplier order and result as solve_min_length_active (max_stationarity is the
+/// residual of the multiplier solve); the caller verifies as there. Throws
+/// std::invalid_argument for a malformed problem (more rows than unknowns, bad rows); no
+/// solution when Newton does not reach |g| <= 1e-12 or J is singular at the point.
+Expected<ActiveSetSolution> solve_active_set(const ActiveSetProblem& problem, double frequency_hz,
+                                             double zeta, const SquareState& start);
+
 /// Solves from `start` (same unknowns as the problem). Throws std::invalid_argument for a
 /// malformed problem (fixed amplitudes, bad limits, least squares without samples); no
 /// solution when SLSQP fails or the polished point misses a constraint by more than 1e-10.

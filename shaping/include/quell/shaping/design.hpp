@@ -107,7 +107,8 @@ struct Shaper {
   ImpulseSequence sequence;
   Method method = Method::kClosedForm;
   /// With Method::kSolved, which solver found it when a family has more than one: "active-set"
-  /// (si: the KKT Newton fast path, band.hpp) or "slsqp" (si: its fallback); empty otherwise.
+  /// (si, fs, and the negative families with a binding limit: the KKT Newton fast path,
+  /// band.hpp / negative.hpp) or "slsqp" (their fallback); empty otherwise.
   std::string solver;
   std::vector<ConstraintCheck> checks;
 };

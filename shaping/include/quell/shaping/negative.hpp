@@ -13,9 +13,11 @@
 /// of NEGEI.gms for other P; continuation in zeta when a direct start fails.
 
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "quell/core/expected.hpp"
+#include "quell/shaping/band.hpp"
 #include "quell/shaping/constrained.hpp"
 #include "quell/shaping/impulse_sequence.hpp"
 #include "quell/shaping/square_solver.hpp"
@@ -42,6 +44,9 @@ struct NegativeSolution {
   std::vector<double> zero_ratios;  ///< EI only
   double max_equation_error = 0.0;
   int newton_iterations = 0;
+  /// solve_negative_limited when a limit binds: "active-set" or "slsqp", the solver that
+  /// answered; empty when the square solver's unlimited shaper is the answer.
+  std::string solver;
 };
 
 /// Solves a negative shaper exactly. peak >= 0.5 for ZV (P >= 1 for ZVD/EI is the report's
@@ -56,23 +61,18 @@ Expected<NegativeSolution> solve_negative(NegativeKind kind, double frequency_hz
 /// option 2): the family's constraints at the mode with the amplitudes free, partial sums in
 /// [-P, P], |V| <= level at each limit, minimum length (constrained.hpp, started from the
 /// unlimited shaper). When the unlimited shaper already meets every limit it is the answer.
-/// Throws std::invalid_argument for bad input (a limit frequency not > 0, level not > 0 (levels
-/// above 1 allow more than the unshaped vibration), a limit at the modelling frequency); no
-/// solution when the solver finds no verified shaper.
+/// solver kFast: the active-set path first (solve_active_set on the family's equations, the
+/// violated limits at their level and the partial sums at +-P, rows leaving and joining by the
+/// multipliers' signs and the violations), SLSQP from several starts when it finds no verified
+/// shaper; kSlsqp: SLSQP only (the cross-check and the benchmark's baseline). Either answer is
+/// verified: the family's equations to 1e-9, every limit, partial sums in [-P, P], ordered
+/// times. Throws std::invalid_argument for bad input (a limit frequency not > 0, level not > 0
+/// (levels above 1 allow more than the unshaped vibration), a limit at the modelling
+/// frequency); no solution when no solver finds a verified shaper.
 Expected<NegativeSolution> solve_negative_limited(NegativeKind kind, double frequency_hz,
                                                   double zeta, double peak, double vtol,
-                                                  const std::vector<ModeLimit>& limits);
-
-/// A negative shaper with vibration limits at further modes (report "high-mode protection",
-/// option 2): the family's constraints at the mode with the amplitudes free, partial sums in
-/// [-P, P], |V| <= level at each limit, minimum length (constrained.hpp, started from the
-/// unlimited shaper). When the unlimited shaper already meets every limit it is the answer.
-/// Throws std::invalid_argument for bad input (a limit frequency not > 0, level not > 0 (levels
-/// above 1 allow more than the unshaped vibration), a limit at the modelling frequency); no
-/// solution when the solver finds no verified shaper.
-Expected<NegativeSolution> solve_negative_limited(NegativeKind kind, double frequency_hz,
-                                                  double zeta, double peak, double vtol,
-                                                  const std::vector<ModeLimit>& limits);
+                                                  const std::vector<ModeLimit>& limits,
+                                                  BandSolver solver = BandSolver::kFast);
 
 /// Unity-magnitude ZV: amplitudes [1, -1, 1], zero vibration at the mode (undamped: 0, T/6, T/3).
 Expected<NegativeSolution> solve_umzv(double frequency_hz, double zeta);

@@ -1,0 +1,275 @@
+// The FS and limited negative fast paths (the active-set solver on sample / limit / partial-sum
+// rows, solve_active_set in constrained.hpp) against SLSQP on the same requests, a closed-form
+// vertex, and the bench grids they must cover.
+
+#include <cmath>
+#include <random>
+#include <stdexcept>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "quell/core/units.hpp"
+#include "quell/shaping/analysis.hpp"
+#include "quell/shaping/band.hpp"
+#include "quell/shaping/constrained.hpp"
+#include "quell/shaping/design.hpp"
+#include "quell/shaping/negative.hpp"
+
+namespace qs = quell::shaping;
+
+namespace {
+
+// What every FS shaper promises, re-checked here by residual_vibration at each sample: unity
+// gain, positive amplitudes, ordered times, V <= vtol at the samples.
+void expect_valid_fs(const qs::BandShaper& s, double lo_hz, double hi_hz, double zeta, double vtol,
+                     std::size_t samples, const std::string& where) {
+  EXPECT_NEAR(s.sequence.gain(), 1.0, 1e-12) << where;
+  for (std::size_t i = 0; i < s.sequence.size(); ++i) {
+    EXPECT_GT(s.sequence[i].amplitude, 0.0) << where;
+    if (i > 0) {
+      EXPECT_GT(s.sequence[i].time_s, s.sequence[i - 1].time_s) << where;
+    }
+  }
+  for (std::size_t k = 0; k < samples; ++k) {
+    const double f =
+        lo_hz + (hi_hz - lo_hz) * static_cast<double>(k) / static_cast<double>(samples - 1);
+    EXPECT_LE(qs::residual_vibration(s.sequence, f, zeta), vtol + 1e-9) << where << " sample " << k;
+  }
+}
+
+// What every limited negative shaper promises: unity gain, ordered times from 0, partial sums
+// in [-P, P], every limit met, and the family's conditions at the mode.
+void expect_valid_limited(const qs::NegativeSolution& s, qs::NegativeKind kind, double f,
+                          double zeta, double peak, double vtol,
+                          const std::vector<qs::ModeLimit>& limits, const std::string& where) {
+  const qs::ImpulseSequence& q = s.sequence;
+  EXPECT_NEAR(q.gain(), 1.0, 1e-12) << where;
+  EXPECT_EQ(q[0].time_s, 0.0) << where;
+  double sum = 0.0;
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    if (i > 0) {
+      EXPECT_GT(q[i].time_s, q[i - 1].time_s) << where;
+    }
+    sum += q[i].amplitude;
+    EXPECT_LE(std::abs(sum), peak * (1 + 1e-9)) << where << " partial sum " << i;
+  }
+  for (const qs::ModeLimit& l : limits)
+    EXPECT_LE(qs::residual_vibration(q, l.frequency_hz, l.zeta), l.level + 1e-9) << where;
+  const double v = qs::residual_vibration(q, f, zeta);
+  if (kind == qs::NegativeKind::kEi) {
+    EXPECT_NEAR(v, vtol, 1e-9) << where;
+    EXPECT_NEAR(qs::residual_slope(q, f, zeta), 0.0, 1e-7) << where;
+    for (const double r : s.zero_ratios)
+      EXPECT_LE(qs::residual_vibration(q, r * f, zeta), 1e-9) << where;
+  } else {
+    EXPECT_LE(v, 1e-9) << where;
+    if (kind == qs::NegativeKind::kZvd) {
+      EXPECT_LE(qs::vibration_derivative(q, f, zeta, 1), 1e-9) << where;
+    }
+  }
+}
+
+}  // namespace
+
+TEST(ActiveSetVertex, TwoImpulsesTwoSamplesMatchClosedForm) {
+  // Two free impulses, unity gain and V = vtol at two ratios r1 < r2 (undamped): three rows for
+  // three unknowns. V^2 = a^2 + b^2 + 2ab cos(r tau) (b = 1 - a) is equal at both ratios on the
+  // first branch when r1 tau = 2 pi - r2 tau, tau = 2 pi / (r1 + r2); then 1 - 2ab (1 - c) =
+  // vtol^2 with c = cos(r1 tau) gives ab, and a is the larger root. Independent of the solver.
+  for (const double r1 : {0.95, 0.98}) {
+    for (const double vtol : {0.1, 0.2}) {
+      const double r2 = 2.0 - r1;
+      qs::ActiveSetProblem p;
+      p.equalities.impulses = 2;
+      p.equalities.at_model = qs::ModelCondition::kNone;
+      p.at_level = {{r1, 0.0, vtol}, {r2, 0.0, vtol}};
+      const double tau = 2.0 * quell::kPi / (r1 + r2);
+      const double c = std::cos(r1 * tau);
+      const double ab = (1.0 - vtol * vtol) / (2.0 * (1.0 - c));
+      const double a = 0.5 + std::sqrt(0.25 - ab);
+      const double f = 1.5;  // Hz; t = tau / (2 pi f)
+      qs::SquareState start;
+      start.impulses = {{0.0, 0.6}, {0.9 * tau / (2.0 * quell::kPi * f), 0.4}};
+      const auto r = qs::solve_active_set(p, f, 0.0, start);
+      ASSERT_TRUE(r.has_value()) << r.error().reason;
+      EXPECT_NEAR(r->state.impulses[1].time_s, tau / (2.0 * quell::kPi * f), 1e-12)
+          << r1 << " " << vtol;
+      EXPECT_NEAR(r->state.impulses[0].amplitude, a, 1e-10) << r1 << " " << vtol;
+      EXPECT_NEAR(r->objective, tau, 1e-11);
+      ASSERT_EQ(r->multipliers.size(), 3u);
+      EXPECT_LE(r->max_equation_error, 1e-12);
+      EXPECT_LE(r->max_stationarity, 1e-12);
+      // Fewer rows go to solve_min_length_active: the one-edge closed form of test_si_fast.
+      p.at_level = {{r1, 0.0, vtol}};
+      start.impulses = {{0.0, 0.55}, {0.35 / (r1 * f), 0.45}};
+      const auto one = qs::solve_active_set(p, f, 0.0, start);
+      ASSERT_TRUE(one.has_value()) << one.error().reason;
+      EXPECT_NEAR(one->state.impulses[1].time_s, std::acos(vtol) / (quell::kPi * r1 * f), 1e-12);
+    }
+  }
+}
+
+TEST(ActiveSetVertex, RejectsMoreRowsThanUnknowns) {
+  qs::ActiveSetProblem p;
+  p.equalities.impulses = 2;
+  p.equalities.at_model = qs::ModelCondition::kNone;
+  p.at_level = {{0.9, 0.0, 0.05}, {1.0, 0.0, 0.05}, {1.1, 0.0, 0.05}};
+  qs::SquareState start;
+  start.impulses = {{0.0, 0.5}, {0.5, 0.5}};
+  EXPECT_THAT([&] { (void)qs::solve_active_set(p, 1.0, 0.0, start); },
+              ::testing::ThrowsMessage<std::invalid_argument>(
+                  ::testing::HasSubstr("shaping::solve_active_set: the active set has 4 rows "
+                                       "for 3 unknowns")));
+  p.at_level = {{0.9, 0.0, 0.05}};
+  p.partial_sums = {{0, 2.0, 1.0}};
+  EXPECT_THAT([&] { (void)qs::solve_active_set(p, 1.0, 0.0, start); },
+              ::testing::ThrowsMessage<std::invalid_argument>(
+                  ::testing::HasSubstr("partial_sums.sign = 2 must be +1 or -1")));
+}
+
+TEST(FsFast, AgreesWithSlsqpOnSeededRequests) {
+  const unsigned seed = 20261215;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> freq(0.3, 30.0), width(0.05, 0.7), zeta(0.0, 0.12),
+      level(0.03, 0.1);
+  std::uniform_int_distribution<int> count(3, 15);
+  int fast = 0;
+  constexpr int kCases = 20;
+  for (int k = 0; k < kCases; ++k) {
+    const double f = freq(rng), w = width(rng), z = zeta(rng), v = level(rng);
+    const auto n = static_cast<std::size_t>(count(rng));
+    const double lo = f * (1 - w / 2), hi = f * (1 + w / 2);
+    const std::string where = "seed " + std::to_string(seed) + " case " + std::to_string(k) +
+                              ": band " + std::to_string(lo) + ".." + std::to_string(hi) +
+                              " zeta " + std::to_string(z) + " vtol " + std::to_string(v) +
+                              " samples " + std::to_string(n);
+    const auto a = qs::solve_fs(lo, hi, z, v, n, qs::BandSolver::kFast);
+    const auto b = qs::solve_fs(lo, hi, z, v, n, qs::BandSolver::kSlsqp);
+    ASSERT_TRUE(a.has_value()) << where << ": " << a.error().reason;
+    ASSERT_TRUE(b.has_value()) << where << ": " << b.error().reason;
+    EXPECT_FALSE(b->active_set) << where;
+    expect_valid_fs(*a, lo, hi, z, v, n, where);
+    expect_valid_fs(*b, lo, hi, z, v, n, where);
+    EXPECT_NEAR(a->objective, b->objective, 1e-6 * b->objective) << where;
+    fast += a->active_set ? 1 : 0;
+  }
+  // The fast path answered 9 of the 20 when it was written (the rest go to SLSQP: KKT Newton
+  // does not converge from the stretched starts, docs/shapers.md); fewer is a regression.
+  EXPECT_GE(fast, 9) << "seed " << seed << ": the fast path answered " << fast << " of " << kCases;
+}
+
+TEST(FsFast, TakenOnTheBenchGrid) {
+  // bench/bench_design.cpp's BM_Design_Fs grid: 4 of the 6 answered by the fast path when it
+  // was written (the width-0.1 bands go to SLSQP); fewer means a silent fallback. Each answer
+  // is cross-checked against SLSQP.
+  int fast = 0, cases = 0;
+  std::string missed;
+  for (const double w : {0.1, 0.3, 0.6})
+    for (const double z : {0.0, 0.1}) {
+      ++cases;
+      const std::string where = "width " + std::to_string(w) + " zeta " + std::to_string(z);
+      const auto a = qs::solve_fs(1 - w / 2, 1 + w / 2, z, 0.05, 9);
+      const auto b = qs::solve_fs(1 - w / 2, 1 + w / 2, z, 0.05, 9, qs::BandSolver::kSlsqp);
+      ASSERT_TRUE(a.has_value()) << where;
+      ASSERT_TRUE(b.has_value()) << where;
+      expect_valid_fs(*a, 1 - w / 2, 1 + w / 2, z, 0.05, 9, where);
+      EXPECT_NEAR(a->objective, b->objective, 1e-6 * b->objective) << where;
+      if (a->active_set)
+        ++fast;
+      else
+        missed += "\n  " + where;
+    }
+  EXPECT_GE(fast, 4) << "fast path on " << fast << " of " << cases << "; missed:" << missed;
+}
+
+TEST(NegativeLimitedFast, AgreesWithSlsqpOnSeededRequests) {
+  const unsigned seed = 20261216;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> peak(1.0, 3.0), zeta(0.0, 0.1), ratio(3.0, 10.0),
+      share(0.3, 0.9);
+  std::uniform_int_distribution<int> kind(0, 2);
+  int fast = 0, bound = 0;
+  constexpr int kCases = 18;
+  for (int k = 0; k < kCases; ++k) {
+    const auto kd = static_cast<qs::NegativeKind>(kind(rng));
+    const double p = peak(rng), z = zeta(rng), r = ratio(rng), s = share(rng);
+    const double f = 1.0;
+    const auto free = qs::solve_negative(kd, f, z, p, 0.05);
+    ASSERT_TRUE(free.has_value()) << free.error().reason;
+    // The limit a share of what the unlimited shaper leaves there: it binds.
+    const std::vector<qs::ModeLimit> limits{
+        {r * f, 0.0, s * qs::residual_vibration(free->sequence, r * f, 0.0)}};
+    const std::string where = "seed " + std::to_string(seed) + " case " + std::to_string(k) +
+                              ": kind " + std::to_string(static_cast<int>(kd)) + " P " +
+                              std::to_string(p) + " zeta " + std::to_string(z) + " limit at " +
+                              std::to_string(r) + " Hz level " + std::to_string(limits[0].level);
+    const auto a = qs::solve_negative_limited(kd, f, z, p, 0.05, limits, qs::BandSolver::kFast);
+    const auto b = qs::solve_negative_limited(kd, f, z, p, 0.05, limits, qs::BandSolver::kSlsqp);
+    if (!b) continue;  // SLSQP finds none: nothing to compare (counted below)
+    ++bound;
+    ASSERT_TRUE(a.has_value()) << where << ": " << a.error().reason;
+    EXPECT_EQ(b->solver, "slsqp") << where;
+    expect_valid_limited(*a, kd, f, z, p, 0.05, limits, where);
+    expect_valid_limited(*b, kd, f, z, p, 0.05, limits, where);
+    // SLSQP from its starts finds the shortest it can; the fast path's KKT point is no longer.
+    EXPECT_LE(a->sequence.duration_s(), b->sequence.duration_s() * (1 + 1e-6)) << where;
+    if (a->solver == "active-set") {
+      ++fast;
+      EXPECT_NEAR(a->sequence.duration_s(), b->sequence.duration_s(),
+                  1e-6 * b->sequence.duration_s())
+          << where;
+    }
+  }
+  // 18 of the 18 requests had an SLSQP answer and the fast path answered 17 when it was
+  // written; fewer is a regression.
+  EXPECT_GE(bound, 18) << "seed " << seed;
+  EXPECT_GE(fast, 17) << "seed " << seed << ": the fast path answered " << fast << " of " << bound;
+}
+
+TEST(NegativeLimitedFast, TakenOnTheBenchGrid) {
+  // bench/bench_design.cpp's BM_Design_NegEi_Limited grid (negative EI, P = 1, V = 0.05, a 50%
+  // limit at 5, 7 or 9 Hz): every design answered by the fast path when it was written.
+  int fast = 0, cases = 0;
+  std::string missed;
+  for (const double f_hi : {5.0, 7.0, 9.0})
+    for (const double z : {0.0, 0.05}) {
+      ++cases;
+      const std::string where = "limit " + std::to_string(f_hi) + " Hz zeta " + std::to_string(z);
+      const std::vector<qs::ModeLimit> lim{{f_hi, 0.0, 0.5}};
+      const auto a = qs::solve_negative_limited(qs::NegativeKind::kEi, 1.0, z, 1.0, 0.05, lim);
+      const auto b = qs::solve_negative_limited(qs::NegativeKind::kEi, 1.0, z, 1.0, 0.05, lim,
+                                                qs::BandSolver::kSlsqp);
+      ASSERT_TRUE(a.has_value()) << where;
+      ASSERT_TRUE(b.has_value()) << where;
+      expect_valid_limited(*a, qs::NegativeKind::kEi, 1.0, z, 1.0, 0.05, lim, where);
+      EXPECT_NEAR(a->sequence.duration_s(), b->sequence.duration_s(),
+                  1e-6 * b->sequence.duration_s())
+          << where;
+      if (a->solver == "active-set")
+        ++fast;
+      else
+        missed += "\n  " + where;
+    }
+  EXPECT_GE(fast, 6) << "fast path on " << fast << " of " << cases << "; missed:" << missed;
+}
+
+TEST(FsFast, DesignReportsTheSolver) {
+  qs::ShaperSpec spec;
+  spec.mode = {1.0, 0.0};
+  spec.band_low_hz = 0.85;
+  spec.band_high_hz = 1.15;
+  const auto fs = qs::design(qs::Family::kFs, spec);
+  ASSERT_TRUE(fs.has_value()) << fs.error().reason;
+  EXPECT_EQ(fs->solver, "active-set");
+  qs::ShaperSpec neg;
+  neg.mode = {1.0, 0.0};
+  const auto free = qs::design(qs::Family::kNegEi, neg);
+  ASSERT_TRUE(free.has_value());
+  EXPECT_TRUE(free->solver.empty());  // the square solver's unlimited shaper
+  neg.limits = {{7.0, 0.0, 0.5}};
+  const auto lim = qs::design(qs::Family::kNegEi, neg);
+  ASSERT_TRUE(lim.has_value()) << lim.error().reason;
+  EXPECT_EQ(lim->solver, "active-set");
+}
