@@ -133,7 +133,7 @@ std::vector<double> partial_sums(const std::vector<Impulse>& imps) {
 }
 
 // Newton iterations per active set: a right set converges in a few; a wrong one is dropped.
-constexpr int kIterations = 20;
+constexpr int kIterations = 14;
 
 // The rows of the limited negative shaper's active set beside the family's equations (always
 // held): limits at their level (indices into the limits) and partial sums at +-P.
