@@ -474,6 +474,38 @@ struct ActiveRows {
       g(r) = b.sign * sum - b.bound;
     }
   }
+
+  // The Hessian (m x m) of mu^T g, analytic (has_analytic_hessian(p->equalities)): the
+  // equalities' by evaluate_weighted_hessian; each level row g = (C^2 + S^2) / l^2 - 1 adds
+  // (2 mu / l^2) (grad C grad C^T + grad S grad S^T + C H_C + S H_S) on the amplitude and
+  // time columns; partial sums are linear.
+  void hessian(const Eigen::VectorXd& x, const Eigen::VectorXd& mu, Eigen::MatrixXd& h) {
+    const auto mm = static_cast<Eigen::Index>(m);
+    h.resize(mm, mm);
+    evaluate_weighted_hessian(p->equalities, zeta, x.data(), mu.data(), h.data());
+    if (kl == 0) return;
+    const auto c = static_cast<Eigen::Index>(2 * n - 1);
+    const auto e = static_cast<Eigen::Index>(1 + 2 * kl);
+    lv.resize(e);
+    lj.resize(e, c);
+    evaluate_equations(level_vectors, zeta, x.data(), lv.data(), lj.data());
+    lw.setZero(e);
+    for (std::size_t j = 0; j < kl; ++j) {
+      const double l = p->at_level[j].level;
+      const double s = 2.0 * mu(static_cast<Eigen::Index>(ke + j)) / (l * l);
+      const auto rc = static_cast<Eigen::Index>(1 + 2 * j), rs = rc + 1;
+      lw(rc) = s * lv(rc);
+      lw(rs) = s * lv(rs);
+      h.topLeftCorner(c, c) +=
+          s * (lj.row(rc).transpose() * lj.row(rc) + lj.row(rs).transpose() * lj.row(rs));
+    }
+    hl.resize(c, c);
+    evaluate_weighted_hessian(level_vectors, zeta, x.data(), lw.data(), hl.data());
+    h.topLeftCorner(c, c) += hl;
+  }
+  Eigen::VectorXd lv, lw;
+  RowMatrix lj;
+  Eigen::MatrixXd hl;
 };
 
 }  // namespace
@@ -555,6 +587,8 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
   };
   Eigen::VectorXd res = kkt_residual(g, jac, mu);
   Eigen::MatrixXd kkt = Eigen::MatrixXd::Zero(m + k, m + k);
+  Eigen::MatrixXd hs(m, m);
+  const bool analytic = has_analytic_hessian(eqp);
   bool converged = false;
   int restarts = 0;
   for (int it = 0; it < problem.max_iterations; ++it) {
@@ -563,18 +597,22 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
       converged = true;
       break;
     }
-    // Hessian of the Lagrangian mu^T g (tau_n is linear) by forward differences of J^T mu.
-    const Eigen::VectorXd jt_mu = jac.transpose() * mu;
-    for (Eigen::Index c = 0; c < m; ++c) {
-      Eigen::VectorXd xp = x;
-      const double h = 1e-7 * std::max(1.0, std::abs(x(c)));
-      xp(c) += h;
-      ar.eval(xp, gp, jp);
-      ++sol.jacobian_evaluations;
-      kkt.block(0, c, m, 1) = (jp.transpose() * mu - jt_mu) / h;
+    // Hessian of the Lagrangian mu^T g (tau_n is linear): analytic, or (equations the
+    // analytic Hessian does not cover) forward differences of J^T mu.
+    if (analytic) {
+      ar.hessian(x, mu, hs);
+    } else {
+      const Eigen::VectorXd jt_mu = jac.transpose() * mu;
+      for (Eigen::Index c = 0; c < m; ++c) {
+        Eigen::VectorXd xp = x;
+        const double h = 1e-7 * std::max(1.0, std::abs(x(c)));
+        xp(c) += h;
+        ar.eval(xp, gp, jp);
+        ++sol.jacobian_evaluations;
+        kkt.block(0, c, m, 1) = (jp.transpose() * mu - jt_mu) / h;
+      }
+      hs = 0.5 * (kkt.topLeftCorner(m, m) + kkt.topLeftCorner(m, m).transpose());
     }
-    const Eigen::MatrixXd hs =
-        0.5 * (kkt.topLeftCorner(m, m) + kkt.topLeftCorner(m, m).transpose());
     kkt.topRightCorner(m, k) = jac.transpose();
     kkt.bottomLeftCorner(k, m) = jac;
     kkt.bottomRightCorner(k, k).setZero();

@@ -281,6 +281,157 @@ Eigen::MatrixXd jacobian(const Eigen::VectorXd& z, const Layout& L, double zeta)
   return jac;
 }
 
+// The Hessian of sum_k w_k f_k (f = residuals()) with the Jacobian's rules carried one order
+// further. Each impulse's term of F_d = sum A_i lambda_i^d exp(lambda_i r) (d = 0: C + iS,
+// d = 1: its derivative by r) depends on the unknowns through A_i, lambda_i and r only, and
+// lambda_i = (zeta + iq) tau_i - zeta tau_n is linear in the times, so the Hessian is the sum
+// over impulses of the local second derivatives in (A_i, lambda_i, r), with E = exp(lambda r),
+//   d = 0:  AA 0, A lambda r E, A r lambda E, lambda lambda A r^2 E, lambda r A (1 + r lambda) E,
+//           r r A lambda^2 E;
+//   d = 1:  AA 0, A lambda (1 + r lambda) E, A r lambda^2 E, lambda lambda A (2 r + r^2 lambda) E,
+//           lambda r A (2 lambda + r lambda^2) E, r r A lambda^3 E,
+// mapped to the unknowns by the (complex) coefficients of A_i, lambda_i and r in them. A zero
+// row pair (C, S) with weights (w_c, w_s) adds Re(conj(w) H F_0), w = w_c + i w_s; a hump pair
+// (|F_0|^2 - V^2, Re(conj F_0 F_1)) with weights (w_1, w_2) adds the outer products
+// 2 w_1 Re(conj dF_0 dF_0^T) + w_2 Re(conj dF_0 dF_1^T + conj dF_1 dF_0^T) and
+// Re((2 w_1 conj F_0 + w_2 conj F_1) H F_0 + w_2 conj F_0 H F_1).
+void weighted_hessian(const Eigen::VectorXd& z, const Layout& L, double zeta, const double* w,
+                      Eigen::MatrixXd& h) {
+  using Cx = std::complex<double>;
+  const SquareProblem& p = *L.p;
+  const auto m = static_cast<Eigen::Index>(L.unknowns());
+  h.setZero(m, m);
+  const std::size_t n = L.n;
+  const double tau_n = L.tau(z, n - 1);
+  const auto tau_col = [&](std::size_t i) {
+    return static_cast<Eigen::Index>(L.time_offset() + i - 1);
+  };
+  const Eigen::Index last_col = tau_col(n - 1);
+  Eigen::VectorXcd d0(m), d1(m);
+  Eigen::Index k = 0;
+  // A sparse coefficient vector: at most two unknowns move a local variable.
+  struct Coef {
+    Eigen::Index col[2] = {-1, -1};
+    Cx c[2];
+  };
+  // Adds Re(s * u v^T + s * v u^T) for u != v, or Re(s * u u^T).
+  auto add = [&](const Coef& u, const Coef& v, Cx s, bool same) {
+    for (int a = 0; a < 2; ++a)
+      for (int b = 0; b < 2; ++b) {
+        if (u.col[a] < 0 || v.col[b] < 0) continue;
+        const double x = (s * u.c[a] * v.c[b]).real();
+        h(u.col[a], v.col[b]) += x;
+        if (!same) h(v.col[b], u.col[a]) += x;
+      }
+  };
+  // Adds Re(c0 H F_0 + c1 H F_1) at ratio r (`ratio_col` < 0: fixed) for damping mode_zeta;
+  // fills d0, d1 with dF_0, dF_1 and returns F_0, F_1.
+  auto feature = [&](double r, Eigen::Index ratio_col, double mode_zeta, Cx c0, Cx c1, Cx& f0,
+                     Cx& f1) {
+    const double q = std::sqrt(1.0 - mode_zeta * mode_zeta);
+    const Cx beta(mode_zeta, q);
+    d0.setZero();
+    d1.setZero();
+    f0 = f1 = 0.0;
+    Coef rr;
+    rr.col[0] = ratio_col;
+    rr.c[0] = 1.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double a = L.amp(z, i), tau = L.tau(z, i);
+      const Cx lam(-mode_zeta * (tau_n - tau), q * tau);
+      const Cx e = std::exp(lam * r);
+      Coef ca, cl;
+      if (L.free_amps) {
+        ca.col[0] = static_cast<Eigen::Index>(i);
+        ca.c[0] = 1.0;
+      }
+      if (i > 0) {
+        cl.col[0] = tau_col(i);
+        cl.c[0] = beta;
+      }
+      if (i + 1 == n) {
+        cl.c[0] -= mode_zeta;  // tau_n's own column: beta - zeta
+      } else {
+        cl.col[1] = last_col;
+        cl.c[1] = -mode_zeta;
+      }
+      f0 += a * e;
+      f1 += a * lam * e;
+      // First derivatives (A, lambda, r) of the two terms, scattered into dF_0, dF_1.
+      const Cx g0[3] = {e, a * r * e, a * lam * e};
+      const Cx g1[3] = {lam * e, a * (1.0 + r * lam) * e, a * lam * lam * e};
+      const Coef* cs[3] = {&ca, &cl, &rr};
+      for (int u = 0; u < 3; ++u)
+        for (int j = 0; j < 2; ++j)
+          if (cs[u]->col[j] >= 0) {
+            d0(cs[u]->col[j]) += g0[u] * cs[u]->c[j];
+            d1(cs[u]->col[j]) += g1[u] * cs[u]->c[j];
+          }
+      const Cx al = c0 * r * e + c1 * (1.0 + r * lam) * e;
+      const Cx ar = c0 * lam * e + c1 * lam * lam * e;
+      const Cx ll = a * (c0 * r * r * e + c1 * (2.0 * r + r * r * lam) * e);
+      const Cx lr = a * (c0 * (1.0 + r * lam) * e + c1 * (2.0 * lam + r * lam * lam) * e);
+      const Cx rrv = a * (c0 * lam * lam * e + c1 * lam * lam * lam * e);
+      add(ca, cl, al, false);
+      add(ca, rr, ar, false);
+      add(cl, cl, ll, true);
+      add(cl, rr, lr, false);
+      add(rr, rr, rrv, true);
+    }
+  };
+  auto zero_at = [&](double r, Eigen::Index ratio_col, double mode_zeta) {
+    Cx f0, f1;
+    feature(r, ratio_col, mode_zeta, Cx(w[k], -w[k + 1]), 0.0, f0, f1);
+    k += 2;
+  };
+  auto hump_at = [&](double r, Eigen::Index ratio_col) {
+    // The outer products need F_0, F_1 first: one pass for them (no Hessian), then the pass.
+    const double w1 = w[k], w2 = w[k + 1];
+    Cx f0, f1;
+    feature(r, ratio_col, zeta, 0.0, 0.0, f0, f1);
+    feature(r, ratio_col, zeta, 2.0 * w1 * std::conj(f0) + w2 * std::conj(f1), w2 * std::conj(f0),
+            f0, f1);
+    for (Eigen::Index a = 0; a < m; ++a)
+      for (Eigen::Index b = 0; b < m; ++b)
+        h(a, b) += 2.0 * w1 * (std::conj(d0(a)) * d0(b)).real() +
+                   w2 * ((std::conj(d0(a)) * d1(b)).real() + (std::conj(d1(a)) * d0(b)).real());
+    k += 2;
+  };
+  if (L.free_amps) ++k;  // unity gain: linear
+  if (p.at_model == ModelCondition::kZero) {
+    zero_at(1.0, -1, zeta);
+  } else if (p.at_model == ModelCondition::kHump) {
+    hump_at(1.0, -1);
+  }
+  for (const ExtraModeZero& mode : p.extra_modes) zero_at(mode.ratio, -1, mode.zeta);
+  for (std::size_t j = 0; j < p.free_zeros; ++j) {
+    const auto c = static_cast<Eigen::Index>(L.zero_offset() + j);
+    zero_at(z(c), c, zeta);
+  }
+  for (std::size_t j = 0; j < p.free_humps; ++j) {
+    const auto c = static_cast<Eigen::Index>(L.hump_offset() + j);
+    hump_at(z(c), c);
+  }
+  if (p.rigid_body != RigidBody::kNone) {
+    // s1 sum A_i tau_i and s2 sum A_i tau_i^2: d2 / dA_i dtau_i = s1, 2 s2 tau_i;
+    // d2 / dtau_i^2 = 2 s2 A_i.
+    const bool rest = p.rigid_body == RigidBody::kRestToRest;
+    const double s1 = rest ? 1.0 / std::sqrt(2.0 * p.rigid_distance) : -1.0 / p.rigid_velocity;
+    const double s2 = 1.0 / (2.0 * p.rigid_distance);
+    const double w1 = w[k], w2 = rest ? w[k + 1] : 0.0;
+    for (std::size_t i = 1; i < n; ++i) {
+      const Eigen::Index t = tau_col(i);
+      if (L.free_amps) {
+        const auto a = static_cast<Eigen::Index>(i);
+        const double x = w1 * s1 + w2 * 2.0 * s2 * L.tau(z, i);
+        h(a, t) += x;
+        h(t, a) += x;
+      }
+      h(t, t) += w2 * 2.0 * s2 * L.amp(z, i);
+    }
+  }
+}
+
 Layout layout_of(const SquareProblem& p) {
   Layout L;
   L.p = &p;
@@ -466,6 +617,26 @@ void evaluate_equations(const SquareProblem& problem, double zeta, const double*
   if (jacobian_row_major != nullptr)
     Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
         jacobian_row_major, e, m) = jacobian(z, L, zeta);
+}
+
+bool has_analytic_hessian(const SquareProblem& problem) {
+  if (problem.at_model == ModelCondition::kZero && problem.model_derivatives > 0) return false;
+  return std::none_of(problem.extra_modes.begin(), problem.extra_modes.end(),
+                      [](const ExtraModeZero& m) { return m.derivatives > 0; });
+}
+
+void evaluate_weighted_hessian(const SquareProblem& problem, double zeta, const double* unknowns,
+                               const double* weights, double* hessian) {
+  if (!has_analytic_hessian(problem))
+    fail_input("shaping::evaluate_weighted_hessian",
+               "the problem has zero frequency derivatives (model_derivatives or "
+               "extra_modes.derivatives > 0), which the analytic Hessian does not cover");
+  const Layout L = layout_of(problem);
+  const auto m = static_cast<Eigen::Index>(L.unknowns());
+  const Eigen::Map<const Eigen::VectorXd> z(unknowns, m);
+  Eigen::MatrixXd h;
+  weighted_hessian(z, L, zeta, weights, h);
+  Eigen::Map<Eigen::MatrixXd>(hessian, m, m) = h;  // symmetric: row- and column-major agree
 }
 
 Expected<SquareSolution> continue_in_zeta(const SquareProblem& problem, double frequency_hz,

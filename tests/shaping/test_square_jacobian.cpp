@@ -8,6 +8,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
 #include "quell/shaping/cap.hpp"
 #include "quell/shaping/hump_ei.hpp"
@@ -237,4 +238,95 @@ TEST(SquareJacobian, RigidBodyParametersAreValidated) {
   EXPECT_NO_THROW(check_square(p));
   p.rigid_body = RigidBody::kConstantVelocity;  // 3 equations for 4 unknowns
   EXPECT_THROW(check_square(p), std::invalid_argument);
+}
+
+// The analytic Hessian of a weighted sum of the equations (evaluate_weighted_hessian, the
+// active-set solver's Lagrangian) against central differences of the analytic Jacobian, on
+// seeded random states and weights: every term (amplitude, time, tau_n, ratio columns; zero,
+// hump, extra-mode and rigid-body rows) is exercised, so a wrong term fails here.
+TEST(WeightedHessian, MatchesDifferencesOfTheJacobian) {
+  using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  std::vector<SquareProblem> problems;
+  {
+    SquareProblem p;  // SI-like: unity gain, free humps, an edge as an extra-mode zero
+    p.impulses = 4;
+    p.at_model = ModelCondition::kNone;
+    p.free_humps = 2;
+    p.extra_modes = {{0.8, 0.07, 0}, {1.3, 0.0, 0}};
+    problems.push_back(p);
+  }
+  {
+    SquareProblem p;  // hump and zero at the model, free zeros, fixed amplitudes
+    p.impulses = 5;
+    p.at_model = ModelCondition::kHump;
+    p.free_zeros = 2;
+    p.fixed_amplitudes = {1.0, -1.0, 1.0, -1.0, 1.0};
+    problems.push_back(p);
+  }
+  {
+    SquareProblem p;  // ZV-like zero at the model, a hump, rigid-body rows
+    p.impulses = 4;
+    p.at_model = ModelCondition::kZero;
+    p.free_humps = 1;
+    p.rigid_body = RigidBody::kRestToRest;
+    p.rigid_distance = 2.5;
+    problems.push_back(p);
+  }
+  {
+    SquareProblem p;
+    p.impulses = 3;
+    p.at_model = ModelCondition::kZero;
+    p.fixed_amplitudes = {1.0, -2.0, 1.0};
+    p.rigid_body = RigidBody::kConstantVelocity;
+    problems.push_back(p);
+  }
+  const unsigned seed = 7301;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> amp(-0.5, 1.0), gap(0.3, 2.0), ratio(0.6, 1.6),
+      weight(-2.0, 2.0), zeta(0.0, 0.2);
+  for (std::size_t c = 0; c < problems.size(); ++c) {
+    const SquareProblem& p = problems[c];
+    ASSERT_TRUE(has_analytic_hessian(p));
+    const std::size_t m = unknown_count(p), e = equation_count(p);
+    for (int trial = 0; trial < 5; ++trial) {
+      SCOPED_TRACE("seed " + std::to_string(seed) + " problem " + std::to_string(c) + " trial " +
+                   std::to_string(trial));
+      std::vector<double> z(m);
+      std::size_t k = 0;
+      if (p.fixed_amplitudes.empty())
+        for (std::size_t i = 0; i < p.impulses; ++i) z[k++] = amp(rng);
+      double t = 0.0;
+      for (std::size_t i = 1; i < p.impulses; ++i) z[k++] = (t += gap(rng));
+      for (; k < m; ++k) z[k] = ratio(rng);
+      std::vector<double> w(e);
+      for (double& x : w) x = weight(rng);
+      const double zt = zeta(rng);
+      Eigen::MatrixXd h(m, m);
+      evaluate_weighted_hessian(p, zt, z.data(), w.data(), h.data());
+      const Eigen::Map<const Eigen::VectorXd> wv(w.data(), static_cast<Eigen::Index>(e));
+      for (std::size_t col = 0; col < m; ++col) {
+        const double step = 1e-5;
+        std::vector<double> zp = z, zm = z;
+        zp[col] += step;
+        zm[col] -= step;
+        RowMatrix jp(e, m), jm(e, m);
+        std::vector<double> vals(e);
+        evaluate_equations(p, zt, zp.data(), vals.data(), jp.data());
+        evaluate_equations(p, zt, zm.data(), vals.data(), jm.data());
+        const Eigen::VectorXd fd = (jp - jm).transpose() * wv / (2.0 * step);
+        for (std::size_t r = 0; r < m; ++r)
+          EXPECT_NEAR(h(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(col)),
+                      fd(static_cast<Eigen::Index>(r)),
+                      1e-6 * std::max(1.0, std::abs(fd(static_cast<Eigen::Index>(r)))))
+              << "entry (" << r << ", " << col << ")";
+      }
+    }
+  }
+  SquareProblem d;
+  d.impulses = 4;
+  d.model_derivatives = 1;
+  EXPECT_FALSE(has_analytic_hessian(d));
+  std::vector<double> z(unknown_count(d), 0.5), w(equation_count(d), 1.0), h(16 * 16);
+  EXPECT_THROW(evaluate_weighted_hessian(d, 0.0, z.data(), w.data(), h.data()),
+               std::invalid_argument);
 }
