@@ -1,5 +1,6 @@
 #include "quell/shaping/analysis.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <functional>
@@ -186,6 +187,87 @@ BandPeak band_peak(const ImpulseSequence& seq, double zeta, double f_lo_hz, doub
       out.frequency_hz = best.frequency_hz;
     }
   }
+  return out;
+}
+
+BandBound band_bound(const ImpulseSequence& seq, double zeta, double f_lo_hz, double f_hi_hz,
+                     double level, std::size_t max_evaluations) {
+  constexpr const char* kWhere = "shaping::band_bound";
+  validate_mode(kWhere, f_lo_hz, zeta);
+  validate_mode(kWhere, f_hi_hz, zeta);
+  if (!(f_hi_hz > f_lo_hz))
+    fail_input(kWhere, "f_hi_hz = " + format_number(f_hi_hz) +
+                           " Hz must be > f_lo_hz = " + format_number(f_lo_hz) + " Hz");
+  require_positive(kWhere, "level", level);
+  require_count_at_least(kWhere, "max_evaluations", max_evaluations, 1);
+  using Cx = std::complex<double>;
+  // C + iS = sum A_i exp(w lambda_i), lambda_i = -zeta (t_n - t_i) + i sqrt(1 - zeta^2) t_i
+  // (vibration_vector's sum as a function of w); Re lambda_i <= 0 so |exp(w lambda_i)| <= 1.
+  const double q = std::sqrt(1.0 - zeta * zeta), tn = seq.last_time_s();
+  const std::size_t n = seq.size();
+  std::vector<Cx> lam(n);
+  double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    lam[i] = Cx(-zeta * (tn - seq[i].time_s), q * seq[i].time_s);
+    const double a = std::abs(seq[i].amplitude), l = std::abs(lam[i]);
+    s0 += a;
+    s1 += a * l;
+    s2 += a * l * l;
+    s3 += a * l * l * l;
+  }
+  const double g3 = 2.0 * (s0 * s3 + 3.0 * s1 * s2);
+  const double gain = std::abs(seq.gain());
+  const double limit = level * level * gain * gain;
+  BandBound out;
+  out.holds = true;
+  double peak2 = 0.0, bound2 = 0.0;
+  struct Piece {
+    double c, d;
+  };
+  std::vector<Piece> stack;
+  const double w_lo = rad_per_s(f_lo_hz), w_hi = rad_per_s(f_hi_hz);
+  // First pieces about a radian of the fastest exponent wide (fewer only split again).
+  const double pieces = std::clamp(std::ceil((w_hi - w_lo) * std::max(tn, 1e-300)), 1.0, 64.0);
+  const auto first = static_cast<std::size_t>(pieces);
+  const double d0 = 0.5 * (w_hi - w_lo) / pieces;
+  for (std::size_t k = first; k-- > 0;)
+    stack.push_back({w_lo + (2.0 * static_cast<double>(k) + 1.0) * d0, d0});
+  while (!stack.empty()) {
+    const Piece p = stack.back();
+    stack.pop_back();
+    if (out.evaluations >= max_evaluations) {
+      out.holds = false;
+      break;
+    }
+    ++out.evaluations;
+    Cx f = 0, f1 = 0, f2 = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Cx e = seq[i].amplitude * std::exp(p.c * lam[i]);
+      f += e;
+      f1 += lam[i] * e;
+      f2 += lam[i] * lam[i] * e;
+    }
+    const double g = std::norm(f);
+    const double g1 = 2.0 * (std::conj(f) * f1).real();
+    const double g2 = 2.0 * (std::norm(f1) + (std::conj(f) * f2).real());
+    peak2 = std::max(peak2, g);
+    if (g > limit) {
+      out.holds = false;
+      break;
+    }
+    // max over |s| <= d of g + g1 s + k s^2 / 2: the vertex when concave and inside.
+    const double k = g2 + g3 * p.d, a = std::abs(g1);
+    const double up =
+        k < 0.0 && a < -k * p.d ? g + a * a / (-2.0 * k) : g + a * p.d + 0.5 * k * p.d * p.d;
+    if (up <= limit) {
+      bound2 = std::max(bound2, up);
+    } else {
+      stack.push_back({p.c + 0.5 * p.d, 0.5 * p.d});
+      stack.push_back({p.c - 0.5 * p.d, 0.5 * p.d});
+    }
+  }
+  out.peak = std::sqrt(peak2) / gain;
+  out.bound = out.holds ? std::sqrt(bound2) / gain : 0.0;
   return out;
 }
 

@@ -31,23 +31,60 @@ ImpulseSequence widest(std::size_t n, double frequency_hz, double vtol) {
                     : ei_multi_hump_undamped(frequency_hz, vtol, humps);
 }
 
-// Band [low, high] (ratios) of the widest n-impulse shaper at level vtol, undamped.
-InsensitivityBand widest_band(std::size_t n, double vtol) {
-  auto band = insensitivity(widest(n, 1.0, vtol), 1.0, 0.0, vtol);
+// The edge of the band around ratio 1 of the undamped sequence s (designed at 1 Hz, so
+// frequencies are ratios) on one side (dir -1: low, +1: high), at level vtol (+1e-9, as
+// insensitivity()): walked in strides of 0.02 (the widest shapers' humps touch vtol and the
+// curve leaves the band once, over a range far wider than that), then Newton on V - vtol
+// (residual_slope) kept inside the bracket by bisection.
+double widest_edge(const ImpulseSequence& s, double vtol, double dir) {
+  const double level = vtol + 1e-9;
+  auto excess = [&](double r) { return residual_vibration(s, r, 0.0) - level; };
+  double in = 1.0, out = 1.0;
+  while (true) {
+    out = in + 0.02 * dir;
+    if (out <= 1e-3) return in;  // does not happen for the widest shapers (bands < 1.6)
+    if (excess(out) > 0.0) break;
+    in = out;
+  }
+  double r = 0.5 * (in + out);
+  for (int it = 0; it < 60 && std::abs(out - in) > 1e-13; ++it) {
+    const double e = excess(r);
+    (e <= 0.0 ? in : out) = r;
+    const double slope = residual_slope(s, r, 0.0) / r;  // dV/dr
+    double next = slope != 0.0 ? r - e / slope : 0.5 * (in + out);
+    if (!(std::min(in, out) < next && next < std::max(in, out))) next = 0.5 * (in + out);
+    if (std::abs(next - r) < 1e-15) break;
+    r = next;
+  }
+  return r;
+}
+
+// Band [low, high] (ratios) of the widest n-impulse shaper at level vtol, undamped: by
+// widest_edge (fast: the active-set path), or by insensitivity()'s walk in strides of 1e-3
+// (the SLSQP and FS paths' starts; the two agree to 1e-12, but SLSQP's answer on degenerate
+// problems moves with its start at that level, so those starts stay as they were).
+InsensitivityBand widest_band(std::size_t n, double vtol, bool fast = false) {
+  const ImpulseSequence s = widest(n, 1.0, vtol);
+  if (fast) {
+    const double low = widest_edge(s, vtol, -1.0), high = widest_edge(s, vtol, 1.0);
+    return {vtol, low, high, high - low};
+  }
+  auto band = insensitivity(s, 1.0, 0.0, vtol);
   return band ? *band : InsensitivityBand{vtol, 1.0, 1.0, 0.0};
 }
 
 // Fewest impulses whose widest undamped shaper reaches width I at level vtol.
-int impulse_rule(double insensitivity, double vtol) {
+int impulse_rule(double insensitivity, double vtol, bool fast = false) {
   for (std::size_t n = 2; n <= 8; ++n)
-    if (widest_band(n, vtol).width >= insensitivity) return static_cast<int>(n);
+    if (widest_band(n, vtol, fast).width >= insensitivity) return static_cast<int>(n);
   return 8;
 }
 
 // The widest n-impulse shaper for f_m (Hz) with its times scaled so its band covers [lo, hi]
 // (ratios to f_m), as short as that allows: a start for the constrained designer.
-SquareState stretched_start(std::size_t n, double f_m, double vtol, double lo, double hi) {
-  const InsensitivityBand b = widest_band(n, vtol);
+SquareState stretched_start(std::size_t n, double f_m, double vtol, double lo, double hi,
+                            bool fast = false) {
+  const InsensitivityBand b = widest_band(n, vtol, fast);
   // Times multiplied by s map the band [l, h] to [l / s, h / s].
   double s = b.low / lo;
   if (b.high / s < hi) s = 0.5 * (b.low + b.high) / (0.5 * (lo + hi));
@@ -231,8 +268,15 @@ std::optional<BandShaper> si_active_from(std::size_t n, double f_m, double zeta,
                                          double lo, double hi, SquareState state, bool low_edge,
                                          bool high_edge) {
   constexpr double kSlack = 1e-11;
-  std::vector<double> humps = interior_maxima(
-      band_peak(sequence_of(state), zeta, lo * f_m, hi * f_m, 201), f_m, lo, hi, 0.0);
+  // The start's humps: a guess (interior local maxima of 41 samples; the solver places them).
+  std::vector<double> humps;
+  {
+    const std::vector<SensitivityPoint> c =
+        sensitivity_curve(sequence_of(state), zeta, lo * f_m, hi * f_m, 41);
+    for (std::size_t k = 1; k + 1 < c.size(); ++k)
+      if (c[k].residual > c[k - 1].residual && c[k].residual >= c[k + 1].residual)
+        humps.push_back(c[k].frequency_hz / f_m);
+  }
   // Fewer rows than unknowns: without room for the humps, the edge the start is furthest
   // below leaves.
   if (2 * n - 1 <= 1 + humps.size() + (low_edge ? 1 : 0) + (high_edge ? 1 : 0) && low_edge &&
@@ -291,17 +335,22 @@ std::optional<BandShaper> si_active_from(std::size_t n, double f_m, double zeta,
       continue;
     }
     const ImpulseSequence seq = sequence_of(state);
-    const BandPeak peak = band_peak(seq, zeta, lo * f_m, hi * f_m, 201);
-    if (peak.residual <= vtol + kSlack) {
+    // The band proven within vtol (band_bound: Taylor bounds, not samples); when it is not,
+    // the sampled curve's maxima above vtol join the set (a curve within vtol at every sample
+    // but not proven is left to SLSQP).
+    const BandBound proof = band_bound(seq, zeta, lo * f_m, hi * f_m, vtol + kSlack);
+    if (proof.holds) {
       if (!no_impulse_helps(seq, *sol, p.at_level, f_m, zeta, vtol)) return std::nullopt;
       BandShaper out;
       out.sequence = seq;
-      out.peak_in_band = peak.residual;
+      out.peak_in_band = proof.peak;
       out.objective = seq.duration_s();
       out.exchange_rounds = round + 1;
       out.active_set = true;
       return out;
     }
+    const BandPeak peak = band_peak(seq, zeta, lo * f_m, hi * f_m, 201);
+    if (peak.residual <= vtol + kSlack) return std::nullopt;
     bool added = false;
     for (const SensitivityPoint& m : peak.maxima) {
       if (!(m.residual > vtol + kSlack)) continue;
@@ -329,7 +378,7 @@ std::optional<BandShaper> si_active_from(std::size_t n, double f_m, double zeta,
 // grid's failures and only made them dearer.)
 std::optional<BandShaper> si_active(std::size_t n, double f_m, double zeta, double vtol, double lo,
                                     double hi) {
-  const SquareState st = stretched_start(n, f_m, vtol, lo, hi);
+  const SquareState st = stretched_start(n, f_m, vtol, lo, hi, true);
   const ImpulseSequence start = sequence_of(st);
   bool low = residual_vibration(start, lo * f_m, zeta) >= 0.9 * vtol;
   bool high = residual_vibration(start, hi * f_m, zeta) >= 0.9 * vtol;
@@ -378,10 +427,8 @@ Expected<BandShaper> solve_si(double frequency_hz, double zeta, double vtol, dou
   const double lo = 1.0 - insensitivity / 2, hi = 1.0 + insensitivity / 2;
   // The report's tree holds for V = 0.05 and gives 4 for every I beyond three impulses; the
   // EI-count rule extends it (and is the rule for other V).
-  const int rule = impulse_rule(insensitivity, vtol);
-  int first = rule;
-  if (vtol == 0.05 && si_tree_impulses(insensitivity, zeta) < 4)
-    first = si_tree_impulses(insensitivity, zeta);
+  const int tree = si_tree_impulses(insensitivity, zeta);
+  const int first = vtol == 0.05 && tree < 4 ? tree : impulse_rule(insensitivity, vtol, true);
   std::optional<BandShaper> best;
   std::string reasons;
   if (solver == BandSolver::kFast) {

@@ -1,10 +1,12 @@
 // The SI fast path (active-set KKT Newton, constrained.hpp / band.hpp) against SLSQP on the
 // same requests, an independent closed form, and the bench grid it must cover.
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -33,6 +35,39 @@ void expect_valid_si(const qs::BandShaper& s, double f, double zeta, double vtol
 }
 
 }  // namespace
+
+TEST(BandBound, ProvesWhatDenseSamplingShowsAndRefusesWhatItDoesNot) {
+  // Seeded random positive and mixed-sign sequences: the largest residual on the band from
+  // 20001 samples (independent of the proof: residual_vibration) must be provable 1e-6 above
+  // it and refused 1e-6 below it.
+  const unsigned seed = 4242;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> amp(-0.3, 1.0), gap(0.05, 0.6), zeta(0.0, 0.15),
+      lo(0.5, 1.5), width(0.05, 1.2);
+  for (int k = 0; k < 40; ++k) {
+    std::vector<qs::Impulse> imp;
+    double t = 0.0;
+    const int n = 2 + k % 5;
+    for (int i = 0; i < n; ++i) {
+      imp.push_back({t, amp(rng)});
+      t += gap(rng);
+    }
+    const qs::ImpulseSequence seq(imp);
+    if (std::abs(seq.gain()) < 0.2) continue;
+    const double z = zeta(rng), f_lo = lo(rng), f_hi = f_lo + width(rng);
+    double peak = 0.0;
+    for (int j = 0; j <= 20000; ++j)
+      peak = std::max(peak, qs::residual_vibration(seq, f_lo + (f_hi - f_lo) * j / 20000.0, z));
+    const std::string where = "seed " + std::to_string(seed) + " case " + std::to_string(k);
+    const qs::BandBound above = qs::band_bound(seq, z, f_lo, f_hi, peak * (1 + 1e-6));
+    EXPECT_TRUE(above.holds) << where << " evaluations " << above.evaluations;
+    EXPECT_LE(above.bound, peak * (1 + 1e-6)) << where;
+    EXPECT_LE(above.peak, peak * (1 + 1e-9)) << where;  // a value of the curve
+    EXPECT_FALSE(qs::band_bound(seq, z, f_lo, f_hi, peak * (1 - 1e-6)).holds) << where;
+  }
+  EXPECT_THROW((void)qs::band_bound(qs::ImpulseSequence({{0.0, 1.0}}), 0.0, 2.0, 1.0, 0.05),
+               std::invalid_argument);
+}
 
 TEST(ActiveSet, TwoImpulseLowEdgeMatchesClosedForm) {
   // Two free impulses, unity gain and V = vtol at one frequency ratio lo, minimum length:

@@ -80,6 +80,25 @@ struct BandPeak {
 /// spaced frequencies, each local maximum refined by golden-section search.
 BandPeak band_peak(const ImpulseSequence& seq, double zeta, double f_lo_hz, double f_hi_hz,
                    std::size_t scan_points = 401);
+/// A proof that the residual stays within a level on a band (band_bound).
+struct BandBound {
+  bool holds = false;  ///< residual <= level at every frequency of the band (proven)
+  double peak = 0.0;   ///< largest residual at the frequencies evaluated (a lower bound)
+  double bound = 0.0;  ///< largest upper bound over the pieces proven (when holds)
+  std::size_t evaluations = 0;
+};
+
+/// Whether residual(f) <= level for every f in [f_lo_hz, f_hi_hz], proven rather than
+/// sampled: with g = |C + iS|^2 as a function of w = 2 pi f, each piece [c - d, c + d] is
+/// bounded by the Taylor expansion at its centre, g(c + s) <= g(c) + g'(c) s + K s^2 / 2 with
+/// K = g''(c) + G3 d and G3 >= |g'''| on the whole band (G3 = 2 (S0 S3 + 3 S1 S2),
+/// S_k = sum |A_i| |lambda_i|^k, lambda_i the impulses' complex exponents, |exp| <= 1);
+/// pieces not proven are halved. holds = false when a centre exceeds the level or
+/// max_evaluations centres did not finish the proof (a maximum tangent to the level within
+/// rounding). Cost: a few evaluations per piece, concentrated next to maxima at the level.
+BandBound band_bound(const ImpulseSequence& seq, double zeta, double f_lo_hz, double f_hi_hz,
+                     double level, std::size_t max_evaluations = 4096);
+
 /// The frequencies of a sensitivity curve: `count` (>= 2) evenly spaced from f_lo_hz to f_hi_hz
 /// inclusive. Throws std::invalid_argument naming `where` unless 0 < f_lo_hz < f_hi_hz (finite)
 /// and count >= 2.
