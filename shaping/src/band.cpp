@@ -373,19 +373,47 @@ std::optional<BandShaper> si_active_from(std::size_t n, double f_m, double zeta,
 }
 
 // si_active_from the stretched widest shaper, first with the edges its curve reaches
-// (>= 0.9 vtol; both when neither), then, when that fails, with both edges. (The SLSQP path's
-// second start, the (n - 1)-impulse shaper with an impulse split, rescued none of the bench
-// grid's failures and only made them dearer.)
+// (>= 0.9 vtol; both when neither), then with the other edge sets; narrow bands start from
+// evenly spaced impulses first. (The SLSQP path's second start, the (n - 1)-impulse shaper
+// with an impulse split, rescued none of the bench grid's failures and only made them
+// dearer.) Each failed attempt costs a KKT Newton run (0.1-1 ms), far less than SLSQP.
 std::optional<BandShaper> si_active(std::size_t n, double f_m, double zeta, double vtol, double lo,
                                     double hi) {
+  // Narrow bands (within a quarter of the way from the widest (n - 1)-impulse shaper's width
+  // to the n-impulse one's): n impulses 1/n of a damped period apart with amplitudes K^i,
+  // K = exp(-2 pi zeta / (n sqrt(1 - zeta^2))) (V = 0 at f_m, a dip between the edges), the
+  // shape of the optimum when no hump is active, which the stretched widest shaper (built
+  // around humps) is far from. Tried first there, last elsewhere.
+  SquareState equal;
+  const double period = damped_period_s(f_m, zeta);
+  const double k = std::exp(-kTwoPi * zeta / (static_cast<double>(n) * std::sqrt(1 - zeta * zeta)));
+  double sum = 0.0;
+  for (std::size_t i = 0; i < n; ++i) sum += std::pow(k, static_cast<double>(i));
+  for (std::size_t i = 0; i < n; ++i)
+    equal.impulses.push_back({period * static_cast<double>(i) / static_cast<double>(n),
+                              std::pow(k, static_cast<double>(i)) / sum});
+  bool narrow = false;
+  if (n > 2) {
+    const double w1 = widest_band(n - 1, vtol, true).width, w2 = widest_band(n, vtol, true).width;
+    narrow = hi - lo < w1 + 0.25 * (w2 - w1);
+  }
+  if (narrow)
+    if (auto r = si_active_from(n, f_m, zeta, vtol, lo, hi, equal, true, true)) return r;
   const SquareState st = stretched_start(n, f_m, vtol, lo, hi, true);
   const ImpulseSequence start = sequence_of(st);
   bool low = residual_vibration(start, lo * f_m, zeta) >= 0.9 * vtol;
   bool high = residual_vibration(start, hi * f_m, zeta) >= 0.9 * vtol;
   if (!low && !high) low = high = true;
   if (auto r = si_active_from(n, f_m, zeta, vtol, lo, hi, st, low, high)) return r;
-  if (low && high) return std::nullopt;
-  return si_active_from(n, f_m, zeta, vtol, lo, hi, st, true, true);
+  // The other edge sets from the same start: a hump guessed from the start can make the edge
+  // it pulls below vtol look active (I = 0.2, V = 0.03: the high edge is not).
+  for (const auto& [l, h] :
+       {std::pair{true, true}, std::pair{true, false}, std::pair{false, true}}) {
+    if (l == low && h == high) continue;
+    if (auto r = si_active_from(n, f_m, zeta, vtol, lo, hi, st, l, h)) return r;
+  }
+  if (narrow) return std::nullopt;
+  return si_active_from(n, f_m, zeta, vtol, lo, hi, equal, true, true);
 }
 
 }  // namespace

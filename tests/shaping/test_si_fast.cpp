@@ -136,7 +136,7 @@ TEST(SiFast, AgreesWithSlsqpOnSeededRequests) {
   std::uniform_real_distribution<double> freq(0.3, 30.0), width(0.04, 0.8), zeta(0.0, 0.12),
       level(0.03, 0.08);
   int fast = 0;
-  constexpr int kCases = 16;
+  constexpr int kCases = 24;
   for (int k = 0; k < kCases; ++k) {
     const double f = freq(rng), I = width(rng), z = zeta(rng), v = level(rng);
     const std::string where = "seed " + std::to_string(seed) + " case " + std::to_string(k) +
@@ -158,8 +158,9 @@ TEST(SiFast, AgreesWithSlsqpOnSeededRequests) {
 }
 
 TEST(SiFast, TakenOnTheBenchGrid) {
-  // bench/bench_design.cpp's BM_Design_Si grid. The fast path answered 17 of the 30 when it
-  // was written (the rest go to SLSQP, see docs/shapers.md); fewer means a silent fallback.
+  // bench/bench_design.cpp's BM_Design_Si grid. The fast path answers 19 of the 30 (17 before
+  // the narrow-band start and the other edge sets; the rest go to SLSQP, see docs/shapers.md);
+  // fewer means a silent fallback.
   // Each answer is cross-checked against SLSQP.
   int fast = 0, cases = 0;
   std::string which;
@@ -179,7 +180,7 @@ TEST(SiFast, TakenOnTheBenchGrid) {
         ASSERT_TRUE(b.has_value()) << where;
         EXPECT_NEAR(a->objective, b->objective, 1e-6 * b->objective) << where;
       }
-  EXPECT_GE(fast, 17) << "fast path on " << fast << " of " << cases << ":" << which;
+  EXPECT_GE(fast, 19) << "fast path on " << fast << " of " << cases << ":" << which;
 }
 
 TEST(SiFast, DesignReportsTheSolver) {
@@ -191,8 +192,9 @@ TEST(SiFast, DesignReportsTheSolver) {
   ASSERT_TRUE(s.has_value()) << s.error().reason;
   EXPECT_EQ(s->method, qs::Method::kSolved);
   EXPECT_EQ(s->solver, "active-set");
+  spec.mode = {1.0, 0.05};
   spec.insensitivity = 0.05;
-  spec.vtol = 0.03;  // one it does not (three impulses from the stretched EI: no convergence)
+  spec.vtol = 0.03;  // one it does not (three impulses, damped: no start converges)
   const auto t = qs::design(qs::Family::kSi, spec);
   ASSERT_TRUE(t.has_value()) << t.error().reason;
   EXPECT_EQ(t->solver, "slsqp");
