@@ -138,6 +138,14 @@ Eigen::VectorXd residuals(const Eigen::VectorXd& z, const Layout& L, double zeta
   return f;
 }
 
+// The rigid-body rows' factors: s1 sum A_i tau_i (rest to rest: / sqrt(2 d); constant
+// velocity: -1 / v) and s2 sum A_i tau_i^2 (1 / (2 d)), as residuals() writes them.
+std::pair<double, double> rigid_scales(const SquareProblem& p) {
+  const bool rest = p.rigid_body == RigidBody::kRestToRest;
+  return {rest ? 1.0 / std::sqrt(2.0 * p.rigid_distance) : -1.0 / p.rigid_velocity,
+          1.0 / (2.0 * p.rigid_distance)};
+}
+
 // The analytic Jacobian of residuals(). Writing each impulse's term of C + iS at ratio r as
 // A_i exp(lambda_i r), lambda_i = -zeta (tau_n - tau_i) + i q tau_i, the derivatives are
 //   by A_i:     exp(lambda_i r)
@@ -263,8 +271,7 @@ Eigen::MatrixXd jacobian(const Eigen::VectorXd& z, const Layout& L, double zeta)
   // Rigid-body rows: d(sum A_i tau_i^k) = tau_i^k dA_i + k A_i tau_i^(k-1) dtau_i.
   if (p.rigid_body != RigidBody::kNone) {
     const bool rest = p.rigid_body == RigidBody::kRestToRest;
-    const double s1 = rest ? 1.0 / std::sqrt(2.0 * p.rigid_distance) : -1.0 / p.rigid_velocity;
-    const double s2 = 1.0 / (2.0 * p.rigid_distance);
+    const auto [s1, s2] = rigid_scales(p);
     for (std::size_t i = 0; i < n; ++i) {
       const double a = L.amp(z, i), tau = L.tau(z, i);
       if (L.free_amps) {
@@ -416,8 +423,7 @@ void weighted_hessian(const Eigen::VectorXd& z, const Layout& L, double zeta, co
     // s1 sum A_i tau_i and s2 sum A_i tau_i^2: d2 / dA_i dtau_i = s1, 2 s2 tau_i;
     // d2 / dtau_i^2 = 2 s2 A_i.
     const bool rest = p.rigid_body == RigidBody::kRestToRest;
-    const double s1 = rest ? 1.0 / std::sqrt(2.0 * p.rigid_distance) : -1.0 / p.rigid_velocity;
-    const double s2 = 1.0 / (2.0 * p.rigid_distance);
+    const auto [s1, s2] = rigid_scales(p);
     const double w1 = w[k], w2 = rest ? w[k + 1] : 0.0;
     for (std::size_t i = 1; i < n; ++i) {
       const Eigen::Index t = tau_col(i);
