@@ -103,8 +103,10 @@ struct ActiveSetSolution {
 };
 
 /// Newton on the KKT conditions of min tau_n subject to every row of `problem` (the Hessian
-/// of the Lagrangian by forward differences of the analytic Jacobians; the point and the
-/// multipliers converge quadratically when the active set is right). First a few
+/// of the Lagrangian analytic, evaluate_weighted_hessian, or by forward differences of the
+/// analytic Jacobians when the equalities have zero frequency derivatives, see
+/// has_analytic_hessian; the point and the multipliers converge quadratically when the
+/// active set is right). First a few
 /// minimum-norm Newton steps onto the constraints, then multipliers by least squares, then
 /// KKT Newton with a backtracking line search on the KKT residual. No solution when it does
 /// not converge (|g| <= 1e-12, stationarity <= 1e-9). The caller checks what the active set
