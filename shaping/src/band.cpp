@@ -201,17 +201,6 @@ Expected<BandShaper> si_with(std::size_t n, double f_m, double zeta, double vtol
   return no_solution(std::to_string(n) + " impulses: the band still exceeds V after 12 rounds");
 }
 
-// Interior maxima of the sequence's curve on [lo, hi] (ratios): the humps of an active set.
-std::vector<double> interior_maxima(const BandPeak& peak, double f_m, double lo, double hi,
-                                    double above) {
-  std::vector<double> out;
-  for (const SensitivityPoint& m : peak.maxima) {
-    const double r = m.frequency_hz / f_m;
-    if (m.residual > above && r > lo + 1e-6 && r < hi - 1e-6) out.push_back(r);
-  }
-  return out;
-}
-
 // Positive amplitudes and strictly increasing times: what the active set leaves out.
 bool positive_and_ordered(const SquareState& st) {
   for (std::size_t i = 0; i < st.impulses.size(); ++i) {

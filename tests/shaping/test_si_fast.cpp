@@ -28,7 +28,9 @@ void expect_valid_si(const qs::BandShaper& s, double f, double zeta, double vtol
   EXPECT_NEAR(s.sequence.gain(), 1.0, 1e-12) << where;
   for (std::size_t i = 0; i < s.sequence.size(); ++i) {
     EXPECT_GT(s.sequence[i].amplitude, 0.0) << where;
-    if (i > 0) EXPECT_GT(s.sequence[i].time_s, s.sequence[i - 1].time_s) << where;
+    if (i > 0) {
+      EXPECT_GT(s.sequence[i].time_s, s.sequence[i - 1].time_s) << where;
+    }
   }
   const qs::BandPeak peak = qs::band_peak(s.sequence, zeta, (1 - I / 2) * f, (1 + I / 2) * f);
   EXPECT_LE(peak.residual, vtol + 1e-9) << where;
@@ -199,7 +201,9 @@ TEST(SiFast, DesignReportsTheSolver) {
   ASSERT_TRUE(t.has_value()) << t.error().reason;
   EXPECT_EQ(t->solver, "slsqp");
   // Other solver families leave it empty.
-  const auto ei = qs::design(qs::Family::kEi, qs::ShaperSpec{{1.0, 0.05}});
+  qs::ShaperSpec ei_spec;
+  ei_spec.mode = {1.0, 0.05};
+  const auto ei = qs::design(qs::Family::kEi, ei_spec);
   ASSERT_TRUE(ei.has_value());
   EXPECT_TRUE(ei->solver.empty());
 }
