@@ -133,9 +133,11 @@ TEST(CliRecommend, FromDataRanksShapersThatHoldOnTheTrueModes) {
   const quell::shaping::ImpulseSequence seq(imp);
   EXPECT_LE(quell::shaping::residual_vibration(seq, 12.0, 0.03), 0.05);
   EXPECT_LE(quell::shaping::residual_vibration(seq, 31.0, 0.08), 0.05);
-  for (std::size_t k = 1; k < d["ranking"].size(); ++k)
-    if (d["ranking"][k]["passes"].get<bool>())
+  for (std::size_t k = 1; k < d["ranking"].size(); ++k) {
+    if (d["ranking"][k]["passes"].get<bool>()) {
       EXPECT_LE(best["duration_s"].get<double>(), d["ranking"][k]["duration_s"].get<double>());
+    }
+  }
 }
 
 TEST(CliRecommend, FromGivenModesWithEachPriority) {

@@ -59,13 +59,17 @@ TEST(Recommend, ShortestPutsTheShortestPassingDesignFirst) {
   expect_scores_recomputed(*r);
   const Candidate& best = r->ranked.front();
   for (const Candidate& c : r->ranked) {
-    if (c.passes) EXPECT_LE(best.duration_s, c.duration_s + 1e-15) << c.name;
+    if (c.passes) {
+      EXPECT_LE(best.duration_s, c.duration_s + 1e-15) << c.name;
+    }
   }
   // Passing designs come before failing ones.
   bool seen_fail = false;
   for (const Candidate& c : r->ranked) {
     if (!c.passes) seen_fail = true;
-    if (seen_fail) EXPECT_FALSE(c.passes) << c.name;
+    if (seen_fail) {
+      EXPECT_FALSE(c.passes) << c.name;
+    }
   }
 }
 
