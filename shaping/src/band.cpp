@@ -1,10 +1,12 @@
 #include "quell/shaping/band.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <complex>
 #include <optional>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -33,15 +35,16 @@ ImpulseSequence widest(std::size_t n, double frequency_hz, double vtol) {
 
 // The edge of the band around ratio 1 of the undamped sequence s (designed at 1 Hz, so
 // frequencies are ratios) on one side (dir -1: low, +1: high), at level vtol (+1e-9, as
-// insensitivity()): walked in strides of 0.02 (the widest shapers' humps touch vtol and the
-// curve leaves the band once, over a range far wider than that), then Newton on V - vtol
-// (residual_slope) kept inside the bracket by bisection.
-double widest_edge(const ImpulseSequence& s, double vtol, double dir) {
+// insensitivity()): walked in strides of 0.05 from `from` (1, or a ratio known to lie inside
+// the band: the widest shapers' humps touch vtol and the curve leaves the band once, over a
+// range far wider than a stride), then Newton on V - vtol (residual_slope) kept inside the
+// bracket by bisection.
+double widest_edge(const ImpulseSequence& s, double vtol, double dir, double from = 1.0) {
   const double level = vtol + 1e-9;
   auto excess = [&](double r) { return residual_vibration(s, r, 0.0) - level; };
-  double in = 1.0, out = 1.0;
+  double in = from != 1.0 && excess(from) <= 0.0 ? from : 1.0, out = in;
   while (true) {
-    out = in + 0.02 * dir;
+    out = in + 0.05 * dir;
     if (out <= 1e-3) return in;  // does not happen for the widest shapers (bands < 1.6)
     if (excess(out) > 0.0) break;
     in = out;
@@ -59,48 +62,93 @@ double widest_edge(const ImpulseSequence& s, double vtol, double dir) {
   return r;
 }
 
-// Band [low, high] (ratios) of the widest n-impulse shaper at level vtol, undamped: by
-// widest_edge (fast: the active-set path), or by insensitivity()'s walk in strides of 1e-3
-// (the SLSQP and FS paths' starts; the two agree to 1e-12, but SLSQP's answer on degenerate
-// problems moves with its start at that level, so those starts stay as they were).
-InsensitivityBand widest_band(std::size_t n, double vtol, bool fast = false) {
-  const ImpulseSequence s = widest(n, 1.0, vtol);
-  if (fast) {
-    const double low = widest_edge(s, vtol, -1.0), high = widest_edge(s, vtol, 1.0);
-    return {vtol, low, high, high - low};
+// The widest undamped n-impulse shapers (n = 2..8, widest()) at level vtol and their bands
+// [low, high] (ratios), each computed on first use and kept for one design: the impulse rule,
+// the starts and the narrow-band test ask for the same few. Bands by widest_edge (fast: the
+// active-set paths; the walk starts at the (n - 1)-impulse band's edge when that is known, the
+// bands nest), or by insensitivity()'s walk in strides of 1e-3 (the SLSQP paths' starts; the
+// two agree to 1e-12, but SLSQP's answer on degenerate problems moves with its start at that
+// level, so those starts stay as they were).
+class WidestBands {
+ public:
+  WidestBands(double vtol, bool fast) : vtol_(vtol), fast_(fast) {}
+  [[nodiscard]] double vtol() const { return vtol_; }
+  [[nodiscard]] bool fast() const { return fast_; }
+  // The shaper designed at 1 Hz (times in s = periods).
+  const ImpulseSequence& shaper(std::size_t n) {
+    auto& e = at(n);
+    if (!e.shaper) e.shaper = widest(n, 1.0, vtol_);
+    return *e.shaper;
   }
-  auto band = insensitivity(s, 1.0, 0.0, vtol);
-  return band ? *band : InsensitivityBand{vtol, 1.0, 1.0, 0.0};
-}
+  const InsensitivityBand& band(std::size_t n) {
+    auto& e = at(n);
+    if (e.band) return *e.band;
+    const ImpulseSequence& s = shaper(n);
+    if (fast_ && n == 2) {
+      // Undamped ZV: V(r) = |cos(pi r / 2)|, so the edges solve cos(pi r / 2) = level.
+      const double low = 2.0 / kPi * std::acos(vtol_ + 1e-9);
+      e.band = InsensitivityBand{vtol_, low, 2.0 - low, 2.0 - 2.0 * low};
+    } else if (fast_) {
+      const Entry* prev = n > 2 ? &entries_[n - 3] : nullptr;
+      const bool nested = prev != nullptr && prev->band.has_value();
+      const double low = widest_edge(s, vtol_, -1.0, nested ? prev->band->low : 1.0);
+      const double high = widest_edge(s, vtol_, 1.0, nested ? prev->band->high : 1.0);
+      e.band = InsensitivityBand{vtol_, low, high, high - low};
+    } else {
+      auto b = insensitivity(s, 1.0, 0.0, vtol_);
+      e.band = b ? *b : InsensitivityBand{vtol_, 1.0, 1.0, 0.0};
+    }
+    return *e.band;
+  }
+
+ private:
+  struct Entry {
+    std::optional<ImpulseSequence> shaper;
+    std::optional<InsensitivityBand> band;
+  };
+  Entry& at(std::size_t n) {
+    if (n < 2 || n > 8) throw std::logic_error("WidestBands: n outside 2..8");
+    return entries_[n - 2];
+  }
+  double vtol_;
+  bool fast_;
+  std::array<Entry, 7> entries_{};
+};
 
 // Fewest impulses whose widest undamped shaper reaches width I at level vtol.
-int impulse_rule(double insensitivity, double vtol, bool fast = false) {
+int impulse_rule(double insensitivity, WidestBands& bands) {
   for (std::size_t n = 2; n <= 8; ++n)
-    if (widest_band(n, vtol, fast).width >= insensitivity) return static_cast<int>(n);
+    if (bands.band(n).width >= insensitivity) return static_cast<int>(n);
   return 8;
 }
 
 // The widest n-impulse shaper for f_m (Hz) with its times scaled so its band covers [lo, hi]
 // (ratios to f_m), as short as that allows: a start for the constrained designer.
-SquareState stretched_start(std::size_t n, double f_m, double vtol, double lo, double hi,
-                            bool fast = false) {
-  const InsensitivityBand b = widest_band(n, vtol, fast);
-  // Times multiplied by s map the band [l, h] to [l / s, h / s].
+SquareState stretched_start(std::size_t n, double f_m, double lo, double hi, WidestBands& bands) {
+  const InsensitivityBand b = bands.band(n);
+  // Times multiplied by s map the band [l, h] to [l / s, h / s]; the shaper at 1 Hz has times
+  // in periods, so f_m's times are those divided by f_m.
   double s = b.low / lo;
   if (b.high / s < hi) s = 0.5 * (b.low + b.high) / (0.5 * (lo + hi));
-  const ImpulseSequence base = widest(n, f_m, vtol);
   SquareState st;
-  for (const Impulse& i : base.impulses()) st.impulses.push_back({i.time_s * s, i.amplitude});
+  if (bands.fast()) {
+    for (const Impulse& i : bands.shaper(n).impulses())
+      st.impulses.push_back({i.time_s / f_m * s, i.amplitude});
+  } else {  // designed at f_m, as the SLSQP paths always started (see WidestBands)
+    const ImpulseSequence base = widest(n, f_m, bands.vtol());
+    for (const Impulse& i : base.impulses()) st.impulses.push_back({i.time_s * s, i.amplitude});
+  }
   return st;
 }
 
 // Starts for n impulses: the widest n-impulse shaper stretched to the band, and (n > 2) the
 // widest (n - 1)-impulse shaper stretched, its largest impulse split in two: the better
 // start when the band is just beyond what n - 1 impulses reach.
-std::vector<SquareState> starts(std::size_t n, double f_m, double vtol, double lo, double hi) {
-  std::vector<SquareState> out{stretched_start(n, f_m, vtol, lo, hi)};
+std::vector<SquareState> starts(std::size_t n, double f_m, double lo, double hi,
+                                WidestBands& bands) {
+  std::vector<SquareState> out{stretched_start(n, f_m, lo, hi, bands)};
   if (n > 2) {
-    SquareState s = stretched_start(n - 1, f_m, vtol, lo, hi);
+    SquareState s = stretched_start(n - 1, f_m, lo, hi, bands);
     auto big = std::max_element(
         s.impulses.begin(), s.impulses.end(),
         [](const Impulse& a, const Impulse& b) { return a.amplitude < b.amplitude; });
@@ -151,7 +199,7 @@ void check_band(const char* where, double f_lo_hz, double f_hi_hz) {
 // SI for one impulse count: sampled limits, then exchange rounds adding the curve's local
 // maxima until the whole band holds.
 Expected<BandShaper> si_with(std::size_t n, double f_m, double zeta, double vtol, double lo,
-                             double hi, bool long_budget) {
+                             double hi, bool long_budget, WidestBands& bands) {
   constexpr double kSlack = 1e-11;
   ConstrainedProblem p = band_problem(n, grid(lo, hi, zeta, vtol, 4 * n + 4));
   const std::size_t base = p.limits.size();
@@ -165,7 +213,7 @@ Expected<BandShaper> si_with(std::size_t n, double f_m, double zeta, double vtol
     for (const int budget : {400, 6000}) {
       if (budget > 400 && !long_budget) break;
       p.max_evaluations = budget;
-      for (const SquareState& s : starts(n, f_m, vtol, lo, hi)) {
+      for (const SquareState& s : starts(n, f_m, lo, hi, bands)) {
         auto sol = solve_constrained(p, f_m, zeta, s);
         if (!sol) {
           reason = sol.error().reason;
@@ -367,7 +415,7 @@ std::optional<BandShaper> si_active_from(std::size_t n, double f_m, double zeta,
 // with an impulse split, rescued none of the bench grid's failures and only made them
 // dearer.) Each failed attempt costs a KKT Newton run (0.1-1 ms), far less than SLSQP.
 std::optional<BandShaper> si_active(std::size_t n, double f_m, double zeta, double vtol, double lo,
-                                    double hi) {
+                                    double hi, WidestBands& bands) {
   // Narrow bands (within a quarter of the way from the widest (n - 1)-impulse shaper's width
   // to the n-impulse one's): n impulses 1/n of a damped period apart with amplitudes K^i,
   // K = exp(-2 pi zeta / (n sqrt(1 - zeta^2))) (V = 0 at f_m, a dip between the edges), the
@@ -383,26 +431,29 @@ std::optional<BandShaper> si_active(std::size_t n, double f_m, double zeta, doub
                               std::pow(k, static_cast<double>(i)) / sum});
   bool narrow = false;
   if (n > 2) {
-    const double w1 = widest_band(n - 1, vtol, true).width, w2 = widest_band(n, vtol, true).width;
+    const double w1 = bands.band(n - 1).width, w2 = bands.band(n).width;
     narrow = hi - lo < w1 + 0.25 * (w2 - w1);
   }
-  if (narrow)
-    if (auto r = si_active_from(n, f_m, zeta, vtol, lo, hi, equal, true, true)) return r;
-  const SquareState st = stretched_start(n, f_m, vtol, lo, hi, true);
+  const SquareState st = stretched_start(n, f_m, lo, hi, bands);
   const ImpulseSequence start = sequence_of(st);
   bool low = residual_vibration(start, lo * f_m, zeta) >= 0.9 * vtol;
   bool high = residual_vibration(start, hi * f_m, zeta) >= 0.9 * vtol;
   if (!low && !high) low = high = true;
-  if (auto r = si_active_from(n, f_m, zeta, vtol, lo, hi, st, low, high)) return r;
+  struct Attempt {
+    const SquareState* start;
+    bool low, high;
+  };
+  std::vector<Attempt> attempts;
+  if (narrow) attempts.push_back({&equal, true, true});
+  attempts.push_back({&st, low, high});
   // The other edge sets from the same start: a hump guessed from the start can make the edge
   // it pulls below vtol look active (I = 0.2, V = 0.03: the high edge is not).
-  for (const auto& [l, h] :
-       {std::pair{true, true}, std::pair{true, false}, std::pair{false, true}}) {
-    if (l == low && h == high) continue;
-    if (auto r = si_active_from(n, f_m, zeta, vtol, lo, hi, st, l, h)) return r;
-  }
-  if (narrow) return std::nullopt;
-  return si_active_from(n, f_m, zeta, vtol, lo, hi, equal, true, true);
+  for (const auto& [l, h] : {std::pair{true, true}, std::pair{true, false}, std::pair{false, true}})
+    if (l != low || h != high) attempts.push_back({&st, l, h});
+  if (!narrow) attempts.push_back({&equal, true, true});
+  for (const Attempt& a : attempts)
+    if (auto r = si_active_from(n, f_m, zeta, vtol, lo, hi, *a.start, a.low, a.high)) return r;
+  return std::nullopt;
 }
 
 // The FS fast path for n impulses from `state`: the samples are finitely many constraints, so
@@ -484,8 +535,9 @@ std::optional<BandShaper> fs_active_from(std::size_t n, double f_m, double zeta,
 // edges and the start's humps as the first rows, then with the edges only; the first that
 // settles wins.
 std::optional<BandShaper> fs_active(std::size_t n, double f_m, double zeta, double vtol,
-                                    const std::vector<VibrationLimit>& samples) {
-  for (const SquareState& s : starts(n, f_m, vtol, samples.front().ratio, samples.back().ratio))
+                                    const std::vector<VibrationLimit>& samples,
+                                    WidestBands& bands) {
+  for (const SquareState& s : starts(n, f_m, samples.front().ratio, samples.back().ratio, bands))
     for (const bool humps : {true, false})
       if (auto r = fs_active_from(n, f_m, zeta, vtol, samples, s, humps)) return r;
   return std::nullopt;
@@ -531,14 +583,16 @@ Expected<BandShaper> solve_si(double frequency_hz, double zeta, double vtol, dou
   // The report's tree holds for V = 0.05 and gives 4 for every I beyond three impulses; the
   // EI-count rule extends it (and is the rule for other V).
   const int tree = si_tree_impulses(insensitivity, zeta);
-  const int first = vtol == 0.05 && tree < 4 ? tree : impulse_rule(insensitivity, vtol, true);
+  WidestBands bands(vtol, true), slsqp_bands(vtol, false);
+  const int first = vtol == 0.05 && tree < 4 ? tree : impulse_rule(insensitivity, bands);
   std::optional<BandShaper> best;
   std::string reasons;
   if (solver == BandSolver::kFast) {
     // The first impulse count of the SLSQP path below; instead of also trying one more
     // impulse, the multipliers show that none would help (no_impulse_helps). When the fast
     // path finds nothing verified the whole design goes to SLSQP.
-    if (auto r = si_active(static_cast<std::size_t>(first), frequency_hz, zeta, vtol, lo, hi)) {
+    if (auto r =
+            si_active(static_cast<std::size_t>(first), frequency_hz, zeta, vtol, lo, hi, bands)) {
       best = std::move(*r);
       best->tree_impulses = first;
     }
@@ -547,7 +601,8 @@ Expected<BandShaper> solve_si(double frequency_hz, double zeta, double vtol, dou
   for (int n = first; n <= 8 && !fast; ++n) {
     // The extra impulse after a success is a cheap try (small budget): its optimum is often
     // the n-impulse one with an impulse vanishing, where SLSQP converges slowly.
-    auto r = si_with(static_cast<std::size_t>(n), frequency_hz, zeta, vtol, lo, hi, !best);
+    auto r =
+        si_with(static_cast<std::size_t>(n), frequency_hz, zeta, vtol, lo, hi, !best, slsqp_bands);
     if (r) {
       r->tree_impulses = first;
       if (!best || r->objective < best->objective - 1e-12) best = std::move(*r);
@@ -617,7 +672,8 @@ Expected<BandShaper> solve_fs(double f_lo_hz, double f_hi_hz, double zeta, doubl
   require_count_at_least(kWhere, "samples", samples, 2);
   const double f_m = 0.5 * (f_lo_hz + f_hi_hz);
   const double lo = f_lo_hz / f_m, hi = f_hi_hz / f_m;
-  const int first = impulse_rule(hi - lo, vtol);
+  WidestBands bands(vtol, true), slsqp_bands(vtol, false);
+  const int first = impulse_rule(hi - lo, slsqp_bands);
   std::optional<BandShaper> best;
   std::string reasons;
   if (solver == BandSolver::kFast) {
@@ -625,7 +681,7 @@ Expected<BandShaper> solve_fs(double f_lo_hz, double f_hi_hz, double zeta, doubl
     // fewer and one more, the multipliers show that no extra impulse would help
     // (no_impulse_helps). When it finds nothing verified the whole design goes to SLSQP.
     if (auto r = fs_active(static_cast<std::size_t>(first), f_m, zeta, vtol,
-                           grid(lo, hi, zeta, vtol, samples))) {
+                           grid(lo, hi, zeta, vtol, samples), bands)) {
       best = std::move(*r);
       best->tree_impulses = first;
     }
@@ -635,7 +691,7 @@ Expected<BandShaper> solve_fs(double f_lo_hz, double f_hi_hz, double zeta, doubl
     const ConstrainedProblem p =
         band_problem(static_cast<std::size_t>(n), grid(lo, hi, zeta, vtol, samples));
     std::optional<ConstrainedSolution> found;
-    for (const SquareState& s : starts(static_cast<std::size_t>(n), f_m, vtol, lo, hi)) {
+    for (const SquareState& s : starts(static_cast<std::size_t>(n), f_m, lo, hi, slsqp_bands)) {
       auto one = solve_constrained(p, f_m, zeta, s);
       if (one && (!found || one->objective < found->objective)) found = std::move(*one);
     }

@@ -568,6 +568,7 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
         ++sol.jacobian_evaluations;
         if (gp.allFinite() && gp.norm() < norm0) break;
       }
+      if (!(lambda > 1e-3)) break;  // no descent: leave the rest to KKT Newton
       x += lambda * step;
     }
     ar.eval(x, g, jac);
@@ -575,7 +576,9 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
     mu = jac.transpose().completeOrthogonalDecomposition().solve(-grad_f);
     return g.allFinite() && mu.allFinite();
   };
-  if (!restore(problem.max_iterations))
+  // At most 12 steps here: far from the manifold the steps crawl (|g| falling by a few per
+  // cent), and KKT Newton gets there faster than more of them would.
+  if (!restore(std::min(problem.max_iterations, 12)))
     return no_solution("the constraints are not finite or singular at the start");
 
   auto kkt_residual = [&](const Eigen::VectorXd& gv, const RowMatrix& jv,
@@ -591,6 +594,13 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
   const bool analytic = has_analytic_hessian(eqp);
   bool converged = false;
   int restarts = 0;
+  // Watchdog: up to kRelaxedSteps full Newton steps in a row may raise |KKT residual| to at
+  // most kRelax times the smallest seen (the residual of a far start is dominated by the least
+  // squares multipliers' stationarity error, and a monotone search on it crawls there).
+  constexpr int kRelaxedSteps = 3;
+  constexpr double kRelax = 10.0;
+  int relaxed_left = kRelaxedSteps;
+  double best_residual = res.norm();
   for (int it = 0; it < problem.max_iterations; ++it) {
     if (res.tail(k).lpNorm<Eigen::Infinity>() <= 1e-13 &&
         res.head(m).lpNorm<Eigen::Infinity>() <= 1e-11) {
@@ -634,7 +644,13 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
         ar.eval(xt, gp, jp);
         ++sol.jacobian_evaluations;
         const Eigen::VectorXd rt = kkt_residual(gp, jp, mt);
-        if (rt.allFinite() && rt.norm() < norm0) {
+        if (!rt.allFinite()) continue;
+        const double r = rt.norm();
+        const bool relaxed =
+            lambda == 1.0 && delta == 0.0 && relaxed_left > 0 && r < kRelax * best_residual;
+        if (r < norm0 || relaxed) {
+          relaxed_left = r < norm0 ? kRelaxedSteps : relaxed_left - 1;
+          best_residual = std::min(best_residual, r);
           x = xt;
           mu = mt;
           g = gp;

@@ -194,9 +194,9 @@ TEST(SiFast, DesignReportsTheSolver) {
   ASSERT_TRUE(s.has_value()) << s.error().reason;
   EXPECT_EQ(s->method, qs::Method::kSolved);
   EXPECT_EQ(s->solver, "active-set");
-  spec.mode = {1.0, 0.05};
-  spec.insensitivity = 0.05;
-  spec.vtol = 0.03;  // one it does not (three impulses, damped: no start converges)
+  spec.mode = {1.0, 0.1};
+  spec.insensitivity = 0.3;
+  spec.vtol = 0.05;  // one it does not (three impulses, damped: no start settles)
   const auto t = qs::design(qs::Family::kSi, spec);
   ASSERT_TRUE(t.has_value()) << t.error().reason;
   EXPECT_EQ(t->solver, "slsqp");
