@@ -249,6 +249,21 @@ Expected<BandShaper> si_with(std::size_t n, double f_m, double zeta, double vtol
   return no_solution(std::to_string(n) + " impulses: the band still exceeds V after 12 rounds");
 }
 
+// n impulses 1/n of a damped period apart with amplitudes K^i, K = exp(-2 pi zeta /
+// (n sqrt(1 - zeta^2))): V = 0 at f_m with a dip between the band edges, the shape of the
+// narrow-band optima (SI, FS) where no hump is active.
+SquareState spread_start(std::size_t n, double f_m, double zeta) {
+  SquareState st;
+  const double period = damped_period_s(f_m, zeta);
+  const double k = std::exp(-kTwoPi * zeta / (static_cast<double>(n) * std::sqrt(1 - zeta * zeta)));
+  double sum = 0.0;
+  for (std::size_t i = 0; i < n; ++i) sum += std::pow(k, static_cast<double>(i));
+  for (std::size_t i = 0; i < n; ++i)
+    st.impulses.push_back({period * static_cast<double>(i) / static_cast<double>(n),
+                           std::pow(k, static_cast<double>(i)) / sum});
+  return st;
+}
+
 // Positive amplitudes and strictly increasing times: what the active set leaves out.
 bool positive_and_ordered(const SquareState& st) {
   for (std::size_t i = 0; i < st.impulses.size(); ++i) {
@@ -417,18 +432,10 @@ std::optional<BandShaper> si_active_from(std::size_t n, double f_m, double zeta,
 std::optional<BandShaper> si_active(std::size_t n, double f_m, double zeta, double vtol, double lo,
                                     double hi, WidestBands& bands) {
   // Narrow bands (within a quarter of the way from the widest (n - 1)-impulse shaper's width
-  // to the n-impulse one's): n impulses 1/n of a damped period apart with amplitudes K^i,
-  // K = exp(-2 pi zeta / (n sqrt(1 - zeta^2))) (V = 0 at f_m, a dip between the edges), the
-  // shape of the optimum when no hump is active, which the stretched widest shaper (built
-  // around humps) is far from. Tried first there, last elsewhere.
-  SquareState equal;
-  const double period = damped_period_s(f_m, zeta);
-  const double k = std::exp(-kTwoPi * zeta / (static_cast<double>(n) * std::sqrt(1 - zeta * zeta)));
-  double sum = 0.0;
-  for (std::size_t i = 0; i < n; ++i) sum += std::pow(k, static_cast<double>(i));
-  for (std::size_t i = 0; i < n; ++i)
-    equal.impulses.push_back({period * static_cast<double>(i) / static_cast<double>(n),
-                              std::pow(k, static_cast<double>(i)) / sum});
+  // to the n-impulse one's): the spread start (spread_start) first, the shape of the optimum
+  // when no hump is active, which the stretched widest shaper (built around humps) is far
+  // from. Tried first there, last elsewhere.
+  const SquareState equal = spread_start(n, f_m, zeta);
   bool narrow = false;
   if (n > 2) {
     const double w1 = bands.band(n - 1).width, w2 = bands.band(n).width;
@@ -468,7 +475,7 @@ std::optional<BandShaper> si_active(std::size_t n, double f_m, double zeta, doub
 // unknowns); the caller then falls back to SLSQP.
 std::optional<BandShaper> fs_active_from(std::size_t n, double f_m, double zeta, double vtol,
                                          const std::vector<VibrationLimit>& samples,
-                                         SquareState state, bool humps) {
+                                         SquareState state, bool humps, bool* had_humps) {
   constexpr double kSlack = 1e-11;
   std::vector<double> v(samples.size());
   auto curve = [&](const ImpulseSequence& seq) {
@@ -480,6 +487,7 @@ std::optional<BandShaper> fs_active_from(std::size_t n, double f_m, double zeta,
   std::vector<std::size_t> active{0, v.size() - 1};  // the band edges, and the humps
   for (std::size_t k = 1; k + 1 < v.size() && humps; ++k)
     if (v[k] >= 0.5 * vtol && v[k] >= v[k - 1] && v[k] >= v[k + 1]) active.push_back(k);
+  if (had_humps != nullptr) *had_humps = active.size() > 2;
   if (active.size() > cap) {
     std::sort(active.begin(), active.end(),
               [&](std::size_t a, std::size_t b) { return v[a] > v[b]; });
@@ -537,9 +545,19 @@ std::optional<BandShaper> fs_active_from(std::size_t n, double f_m, double zeta,
 std::optional<BandShaper> fs_active(std::size_t n, double f_m, double zeta, double vtol,
                                     const std::vector<VibrationLimit>& samples,
                                     WidestBands& bands) {
-  for (const SquareState& s : starts(n, f_m, samples.front().ratio, samples.back().ratio, bands))
-    for (const bool humps : {true, false})
-      if (auto r = fs_active_from(n, f_m, zeta, vtol, samples, s, humps)) return r;
+  const double lo = samples.front().ratio, hi = samples.back().ratio;
+  std::vector<SquareState> from = starts(n, f_m, lo, hi, bands);
+  // Narrow bands (as in si_active) start from the spread impulses first, others last.
+  const SquareState spread = spread_start(n, f_m, zeta);
+  const bool narrow = n > 2 && hi - lo < bands.band(n - 1).width +
+                                             0.25 * (bands.band(n).width - bands.band(n - 1).width);
+  from.insert(narrow ? from.begin() : from.end(), spread);
+  for (const SquareState& s : from) {
+    bool had_humps = false;
+    if (auto r = fs_active_from(n, f_m, zeta, vtol, samples, s, true, &had_humps)) return r;
+    if (!had_humps) continue;  // the edges-only set was that one
+    if (auto r = fs_active_from(n, f_m, zeta, vtol, samples, s, false, nullptr)) return r;
+  }
   return std::nullopt;
 }
 
@@ -673,7 +691,7 @@ Expected<BandShaper> solve_fs(double f_lo_hz, double f_hi_hz, double zeta, doubl
   const double f_m = 0.5 * (f_lo_hz + f_hi_hz);
   const double lo = f_lo_hz / f_m, hi = f_hi_hz / f_m;
   WidestBands bands(vtol, true), slsqp_bands(vtol, false);
-  const int first = impulse_rule(hi - lo, slsqp_bands);
+  const int first = impulse_rule(hi - lo, bands);
   std::optional<BandShaper> best;
   std::string reasons;
   if (solver == BandSolver::kFast) {

@@ -161,9 +161,11 @@ TEST(FsFast, AgreesWithSlsqpOnSeededRequests) {
 }
 
 TEST(FsFast, TakenOnTheBenchGrid) {
-  // bench/bench_design.cpp's BM_Design_Fs grid: 4 of the 6 answered by the fast path when it
-  // was written (the width-0.1 bands go to SLSQP); fewer means a silent fallback. Each answer
-  // is cross-checked against SLSQP.
+  // bench/bench_design.cpp's BM_Design_Fs grid: all 6 answered by the fast path since the
+  // spread start (4 before: the width-0.1 bands went to SLSQP); fewer means a silent fallback.
+  // Each answer is cross-checked against SLSQP: never longer, and equal where SLSQP finds the
+  // same optimum (at width 0.1, zeta 0 it stops 0.05 % longer, at a point the fast path's
+  // verified KKT point beats).
   int fast = 0, cases = 0;
   std::string missed;
   for (const double w : {0.1, 0.3, 0.6})
@@ -175,13 +177,16 @@ TEST(FsFast, TakenOnTheBenchGrid) {
       ASSERT_TRUE(a.has_value()) << where;
       ASSERT_TRUE(b.has_value()) << where;
       expect_valid_fs(*a, 1 - w / 2, 1 + w / 2, z, 0.05, 9, where);
-      EXPECT_NEAR(a->objective, b->objective, 1e-6 * b->objective) << where;
+      EXPECT_LE(a->objective, b->objective * (1 + 1e-6)) << where;
+      if (w != 0.1 || z != 0.0) {
+        EXPECT_NEAR(a->objective, b->objective, 1e-6 * b->objective) << where;
+      }
       if (a->active_set)
         ++fast;
       else
         missed += "\n  " + where;
     }
-  EXPECT_GE(fast, 4) << "fast path on " << fast << " of " << cases << "; missed:" << missed;
+  EXPECT_GE(fast, 6) << "fast path on " << fast << " of " << cases << "; missed:" << missed;
 }
 
 TEST(NegativeLimitedFast, AgreesWithSlsqpOnSeededRequests) {
