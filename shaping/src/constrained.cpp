@@ -506,7 +506,46 @@ struct ActiveRows {
   Eigen::VectorXd lv, lw;
   RowMatrix lj;
   Eigen::MatrixXd hl;
+
+  // Backtracking on |g| along `step` from x (halving from 1 down to 1e-3): the first lambda
+  // whose point has finite rows with |g| below `norm0`, or 0 when none does. The rows at
+  // x + lambda step are left in g_out / jac_out; `evaluations` counts the row evaluations.
+  double backtrack(const Eigen::VectorXd& x, const Eigen::VectorXd& step, double norm0,
+                   Eigen::VectorXd& g_out, RowMatrix& jac_out, int& evaluations) {
+    for (double lambda = 1.0; lambda > 1e-3; lambda *= 0.5) {
+      eval(x + lambda * step, g_out, jac_out);
+      ++evaluations;
+      if (g_out.allFinite() && g_out.norm() < norm0) return lambda;
+    }
+    return 0.0;
+  }
 };
+
+// The rows of `problem` (its equalities' equations, then at_level, then partial_sums).
+ActiveRows rows_of(const ActiveSetProblem& problem, double zeta) {
+  ActiveRows ar;
+  ar.p = &problem;
+  ar.zeta = zeta;
+  ar.n = problem.equalities.impulses;
+  ar.m = unknown_count(problem.equalities);
+  ar.ke = equation_count(problem.equalities);
+  ar.kl = problem.at_level.size();
+  ar.kp = problem.partial_sums.size();
+  ar.level_vectors = vector_problem(ar.n, problem.at_level);
+  return ar;
+}
+
+// The partial-sum rows of an active-set problem: each bound a valid partial sum.
+void check_partial_sums(const char* where, const ActiveSetProblem& problem) {
+  for (const ActivePartialSum& b : problem.partial_sums) {
+    if (!(b.last + 1 < problem.equalities.impulses))
+      fail_input(where, "partial_sums.last = " + std::to_string(b.last) + " must be < " +
+                            std::to_string(problem.equalities.impulses - 1));
+    if (!(b.sign == 1.0 || b.sign == -1.0))
+      fail_input(where, "partial_sums.sign = " + format_number(b.sign) + " must be +1 or -1");
+    require_positive(where, "partial_sums.bound", b.bound);
+  }
+}
 
 }  // namespace
 
@@ -516,25 +555,10 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
   constexpr const char* kWhere = "shaping::solve_min_length_active";
   const SquareProblem& eqp = problem.equalities;
   check_free_amplitude_problem(kWhere, frequency_hz, zeta, eqp, problem.at_level, "at_level");
-  for (const ActivePartialSum& b : problem.partial_sums) {
-    if (!(b.last + 1 < eqp.impulses))
-      fail_input(kWhere, "partial_sums.last = " + std::to_string(b.last) + " must be < " +
-                             std::to_string(eqp.impulses - 1));
-    if (!(b.sign == 1.0 || b.sign == -1.0))
-      fail_input(kWhere, "partial_sums.sign = " + format_number(b.sign) + " must be +1 or -1");
-    require_positive(kWhere, "partial_sums.bound", b.bound);
-  }
+  check_partial_sums(kWhere, problem);
   require_in_range(kWhere, "max_iterations", problem.max_iterations, 1, true, 1000, true);
 
-  ActiveRows ar;
-  ar.p = &problem;
-  ar.zeta = zeta;
-  ar.n = eqp.impulses;
-  ar.m = unknown_count(eqp);
-  ar.ke = equation_count(eqp);
-  ar.kl = problem.at_level.size();
-  ar.kp = problem.partial_sums.size();
-  ar.level_vectors = vector_problem(ar.n, problem.at_level);
+  ActiveRows ar = rows_of(problem, zeta);
   const auto m = static_cast<Eigen::Index>(ar.m);
   const auto k = static_cast<Eigen::Index>(ar.rows());
   if (k >= m)
@@ -561,14 +585,8 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
       if (g.lpNorm<Eigen::Infinity>() < 1e-10) break;
       const Eigen::VectorXd step = jac.completeOrthogonalDecomposition().solve(-g);
       if (!step.allFinite()) return false;
-      const double norm0 = g.norm();
-      double lambda = 1.0;
-      for (; lambda > 1e-3; lambda *= 0.5) {
-        ar.eval(x + lambda * step, gp, jp);
-        ++sol.jacobian_evaluations;
-        if (gp.allFinite() && gp.norm() < norm0) break;
-      }
-      if (!(lambda > 1e-3)) break;  // no descent: leave the rest to KKT Newton
+      const double lambda = ar.backtrack(x, step, g.norm(), gp, jp, sol.jacobian_evaluations);
+      if (lambda == 0.0) break;  // no descent: leave the rest to KKT Newton
       x += lambda * step;
     }
     ar.eval(x, g, jac);
@@ -679,23 +697,6 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
   return sol;
 }
 
-namespace {
-
-// The partial-sum rows of an active-set problem: each bound a valid partial sum.
-// (solve_min_length_active checks the same inline.)
-void check_partial_sums(const char* where, const ActiveSetProblem& problem) {
-  for (const ActivePartialSum& b : problem.partial_sums) {
-    if (!(b.last + 1 < problem.equalities.impulses))
-      fail_input(where, "partial_sums.last = " + std::to_string(b.last) + " must be < " +
-                            std::to_string(problem.equalities.impulses - 1));
-    if (!(b.sign == 1.0 || b.sign == -1.0))
-      fail_input(where, "partial_sums.sign = " + format_number(b.sign) + " must be +1 or -1");
-    require_positive(where, "partial_sums.bound", b.bound);
-  }
-}
-
-}  // namespace
-
 Expected<ActiveSetSolution> solve_active_set(const ActiveSetProblem& problem, double frequency_hz,
                                              double zeta, const SquareState& start) {
   constexpr const char* kWhere = "shaping::solve_active_set";
@@ -711,15 +712,7 @@ Expected<ActiveSetSolution> solve_active_set(const ActiveSetProblem& problem, do
                            std::to_string(unknowns) + " unknowns; at most as many are solvable");
   if (rows < unknowns) return solve_min_length_active(problem, frequency_hz, zeta, start);
 
-  ActiveRows ar;
-  ar.p = &problem;
-  ar.zeta = zeta;
-  ar.n = eqp.impulses;
-  ar.m = unknowns;
-  ar.ke = equation_count(eqp);
-  ar.kl = problem.at_level.size();
-  ar.kp = problem.partial_sums.size();
-  ar.level_vectors = vector_problem(ar.n, problem.at_level);
+  ActiveRows ar = rows_of(problem, zeta);
   const auto m = static_cast<Eigen::Index>(unknowns);
   const std::vector<double> packed = pack_state(eqp, start, frequency_hz);
   Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(packed.data(), m);
@@ -735,14 +728,8 @@ Expected<ActiveSetSolution> solve_active_set(const ActiveSetProblem& problem, do
     if (g.lpNorm<Eigen::Infinity>() <= 1e-13 || it >= problem.max_iterations) break;
     const Eigen::VectorXd step = jac.partialPivLu().solve(-g);
     if (!step.allFinite()) return no_solution("the active rows' Jacobian is singular");
-    const double norm0 = g.norm();
-    double lambda = 1.0;
-    for (; lambda > 1e-3; lambda *= 0.5) {
-      ar.eval(x + lambda * step, gp, jp);
-      ++sol.jacobian_evaluations;
-      if (gp.allFinite() && gp.norm() < norm0) break;
-    }
-    if (!(lambda > 1e-3)) break;
+    const double lambda = ar.backtrack(x, step, g.norm(), gp, jp, sol.jacobian_evaluations);
+    if (lambda == 0.0) break;
     x += lambda * step;
     ++sol.iterations;
   }

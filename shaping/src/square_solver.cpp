@@ -154,11 +154,18 @@ std::pair<double, double> rigid_scales(const SquareProblem& p) {
 //   by r:       sum A_i lambda_i exp(lambda_i r)      (= dC + i dS)
 // and those of dC + i dS = sum A_i lambda_i exp(lambda_i r) follow from the same rules, with
 // the second derivative by r, sum A_i lambda_i^2 exp(lambda_i r), for the hump slopes.
-Eigen::MatrixXd jacobian(const Eigen::VectorXd& z, const Layout& L, double zeta) {
+// With `values` not null, also residuals() at z from the same exponentials (one pass instead
+// of two; residuals() alone stays the line searches' cheaper evaluation and the cross-check).
+Eigen::MatrixXd jacobian(const Eigen::VectorXd& z, const Layout& L, double zeta,
+                         Eigen::VectorXd* values = nullptr) {
   using Cx = std::complex<double>;
   const SquareProblem& p = *L.p;
   const auto m = static_cast<Eigen::Index>(L.unknowns());
   Eigen::MatrixXd jac = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(L.equations()), m);
+  if (values != nullptr) values->resize(static_cast<Eigen::Index>(L.equations()));
+  auto put_value = [&](Eigen::Index row, double v) {
+    if (values != nullptr) (*values)(row) = v;
+  };
   const std::size_t n = L.n;
   const double tau_n = L.tau(z, n - 1);
   const auto amp_col = [&](std::size_t i) { return static_cast<Eigen::Index>(i); };
@@ -179,7 +186,9 @@ Eigen::MatrixXd jacobian(const Eigen::VectorXd& z, const Layout& L, double zeta)
     }
     return Cx(mode_zeta, q);  // d lambda_i / d tau_i
   };
-  auto put_pair = [&](const Eigen::VectorXcd& d) {
+  auto put_pair = [&](const Eigen::VectorXcd& d, Cx value) {
+    put_value(k, value.real());
+    put_value(k + 1, value.imag());
     jac.row(k++) = d.real().transpose();
     jac.row(k++) = d.imag().transpose();
   };
@@ -215,6 +224,8 @@ Eigen::MatrixXd jacobian(const Eigen::VectorXd& z, const Layout& L, double zeta)
   auto hump_at = [&](double r, Eigen::Index ratio_col) {
     Cx v, vp;
     feature(r, ratio_col, v, vp);
+    put_value(k, std::norm(v) - p.vtol * p.vtol);
+    put_value(k + 1, v.real() * vp.real() + v.imag() * vp.imag());
     for (Eigen::Index j = 0; j < m; ++j) {
       jac(k, j) = 2.0 * (v.real() * dv(j).real() + v.imag() * dv(j).imag());
       jac(k + 1, j) = dv(j).real() * vp.real() + dv(j).imag() * vp.imag() +
@@ -225,7 +236,7 @@ Eigen::MatrixXd jacobian(const Eigen::VectorXd& z, const Layout& L, double zeta)
   auto zero_at = [&](double r, Eigen::Index ratio_col) {
     Cx v, vp;
     feature(r, ratio_col, v, vp);
-    put_pair(dv);
+    put_pair(dv, v);
   };
   // Moments sum A_i rho_i^d exp(lambda_i r), rho_i = tau_i / tau_n, at a fixed ratio.
   auto zero_with_derivatives = [&](double r, double mode_zeta, int derivatives) {
@@ -245,11 +256,14 @@ Eigen::MatrixXd jacobian(const Eigen::VectorXd& z, const Layout& L, double zeta)
         }
       }
       dv(last_col) += -(d / tn + mode_zeta * r) * mom;
-      put_pair(dv);
+      put_pair(dv, mom);
     }
   };
 
   if (L.free_amps) {
+    double sum = 0;
+    for (std::size_t i = 0; i < n; ++i) sum += L.amp(z, i);
+    put_value(k, sum - 1.0);
     jac.row(k).head(static_cast<Eigen::Index>(n)).setOnes();
     ++k;
   }
@@ -272,8 +286,11 @@ Eigen::MatrixXd jacobian(const Eigen::VectorXd& z, const Layout& L, double zeta)
   if (p.rigid_body != RigidBody::kNone) {
     const bool rest = p.rigid_body == RigidBody::kRestToRest;
     const auto [s1, s2] = rigid_scales(p);
+    double first = 0, second = 0;  // sum A_i tau_i, sum A_i tau_i^2
     for (std::size_t i = 0; i < n; ++i) {
       const double a = L.amp(z, i), tau = L.tau(z, i);
+      first += a * tau;
+      second += a * tau * tau;
       if (L.free_amps) {
         jac(k, amp_col(i)) = s1 * tau;
         if (rest) jac(k + 1, amp_col(i)) = s2 * tau * tau;
@@ -282,6 +299,12 @@ Eigen::MatrixXd jacobian(const Eigen::VectorXd& z, const Layout& L, double zeta)
         jac(k, tau_col(i)) = s1 * a;
         if (rest) jac(k + 1, tau_col(i)) = s2 * 2.0 * a * tau;
       }
+    }
+    if (rest) {
+      put_value(k, s1 * first);
+      put_value(k + 1, s2 * second - 1.0);
+    } else {
+      put_value(k, s1 * first - 1.0);
     }
     k += rest ? 2 : 1;
   }
@@ -470,11 +493,11 @@ SquareState unpack(const Layout& L, const Eigen::VectorXd& z, double w_m) {
 }
 
 double newton(Eigen::VectorXd& z, const Layout& L, double zeta, int& iterations) {
-  const auto m = static_cast<Eigen::Index>(L.unknowns());
-  Eigen::VectorXd f = residuals(z, L, zeta);
-  Eigen::MatrixXd jac(m, m);
+  Eigen::VectorXd f, ft;
+  Eigen::MatrixXd jac = jacobian(z, L, zeta, &f), jt;
+  bool jac_at_z = true;  // jac is the Jacobian at z
   for (int it = 0; it < 30 && f.lpNorm<Eigen::Infinity>() > 1e-14; ++it) {
-    jac = jacobian(z, L, zeta);
+    if (!jac_at_z) jac = jacobian(z, L, zeta);
     const Eigen::VectorXd step = jac.partialPivLu().solve(-f);
     if (!step.allFinite()) break;
     double lambda = 1.0;
@@ -482,10 +505,18 @@ double newton(Eigen::VectorXd& z, const Layout& L, double zeta, int& iterations)
     bool improved = false;
     for (int ls = 0; ls < 30; ++ls, lambda *= 0.5) {
       Eigen::VectorXd trial = z + lambda * step;
-      Eigen::VectorXd ft = residuals(trial, L, zeta);
+      // The full step evaluates the Jacobian with the residuals (one pass; it is usually
+      // taken), shorter ones the residuals alone.
+      if (ls == 0) {
+        jt = jacobian(trial, L, zeta, &ft);
+      } else {
+        ft = residuals(trial, L, zeta);
+      }
       if (ft.allFinite() && ft.norm() < norm0) {
         z = trial;
         f = ft;
+        jac_at_z = ls == 0;
+        if (jac_at_z) jac.swap(jt);
         improved = true;
         break;
       }
@@ -619,10 +650,15 @@ void evaluate_equations(const SquareProblem& problem, double zeta, const double*
   const auto m = static_cast<Eigen::Index>(L.unknowns());
   const auto e = static_cast<Eigen::Index>(L.equations());
   const Eigen::Map<const Eigen::VectorXd> z(unknowns, m);
-  if (values != nullptr) Eigen::Map<Eigen::VectorXd>(values, e) = residuals(z, L, zeta);
-  if (jacobian_row_major != nullptr)
-    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-        jacobian_row_major, e, m) = jacobian(z, L, zeta);
+  using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  if (jacobian_row_major == nullptr) {
+    if (values != nullptr) Eigen::Map<Eigen::VectorXd>(values, e) = residuals(z, L, zeta);
+    return;
+  }
+  Eigen::VectorXd f;
+  Eigen::Map<RowMajor>(jacobian_row_major, e, m) =
+      jacobian(z, L, zeta, values != nullptr ? &f : nullptr);
+  if (values != nullptr) Eigen::Map<Eigen::VectorXd>(values, e) = f;
 }
 
 bool has_analytic_hessian(const SquareProblem& problem) {

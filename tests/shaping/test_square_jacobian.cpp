@@ -330,3 +330,74 @@ TEST(WeightedHessian, MatchesDifferencesOfTheJacobian) {
   EXPECT_THROW(evaluate_weighted_hessian(d, 0.0, z.data(), w.data(), h.data()),
                std::invalid_argument);
 }
+
+TEST(SquareJacobian, JacobianPassValuesEqualTheResiduals) {
+  // evaluate_equations with a Jacobian takes the values from the Jacobian's own pass over the
+  // exponentials; without one, from residuals(). The two are independent codings of the same
+  // rows: every row kind (unity gain, hump and zero at the model, zero derivatives, extra
+  // modes, free zeros and humps, both rigid-body kinds), at seeded random points.
+  std::vector<SquareProblem> problems;
+  {
+    SquareProblem p;  // free amplitudes, hump at the model, free zeros and humps
+    p.impulses = 5;
+    p.at_model = ModelCondition::kHump;
+    p.vtol = 0.05;
+    p.free_zeros = 1;
+    p.free_humps = 1;
+    problems.push_back(p);
+  }
+  {
+    SquareProblem p;  // zero and two derivatives at the model, an extra mode with one
+    p.impulses = 6;
+    p.at_model = ModelCondition::kZero;
+    p.model_derivatives = 2;
+    p.extra_modes = {{2.7, 0.03, 1}};
+    problems.push_back(p);
+  }
+  {
+    SquareProblem p;  // fixed amplitudes, rest-to-rest rows
+    p.impulses = 4;
+    p.at_model = ModelCondition::kZero;
+    p.fixed_amplitudes = {1.0, -2.0, 2.0, -1.0};
+    p.rigid_body = RigidBody::kRestToRest;
+    p.rigid_distance = 1.7;
+    problems.push_back(p);
+  }
+  {
+    SquareProblem p;  // constant-velocity row, no condition at the model, free humps
+    p.impulses = 4;
+    p.at_model = ModelCondition::kNone;
+    p.vtol = 0.03;
+    p.free_humps = 2;
+    p.rigid_body = RigidBody::kConstantVelocity;
+    p.rigid_velocity = 0.8;
+    problems.push_back(p);
+  }
+  using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  const unsigned seed = 20261214;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> amp(-0.5, 1.0), gap(0.3, 2.0), ratio(0.6, 1.6),
+      zeta(0.0, 0.25);
+  for (std::size_t c = 0; c < problems.size(); ++c) {
+    const SquareProblem& p = problems[c];
+    const std::size_t m = unknown_count(p), e = equation_count(p);
+    for (int trial = 0; trial < 8; ++trial) {
+      SCOPED_TRACE("seed " + std::to_string(seed) + " problem " + std::to_string(c) + " trial " +
+                   std::to_string(trial));
+      std::vector<double> z(m);
+      std::size_t k = 0;
+      if (p.fixed_amplitudes.empty())
+        for (std::size_t i = 0; i < p.impulses; ++i) z[k++] = amp(rng);
+      double t = 0.0;
+      for (std::size_t i = 1; i < p.impulses; ++i) z[k++] = (t += gap(rng));
+      for (; k < m; ++k) z[k] = ratio(rng);
+      const double zt = zeta(rng);
+      std::vector<double> alone(e), with(e);
+      RowMatrix jac(e, m);
+      evaluate_equations(p, zt, z.data(), alone.data(), nullptr);
+      evaluate_equations(p, zt, z.data(), with.data(), jac.data());
+      for (std::size_t r = 0; r < e; ++r)
+        EXPECT_NEAR(with[r], alone[r], 1e-13 * std::max(1.0, std::abs(alone[r]))) << "row " << r;
+    }
+  }
+}
