@@ -73,6 +73,20 @@ void check_hump_ei(int humps, double f, double zeta, double vtol) {
   expect_fast_convergence(p, f, zeta, exact);
 }
 
+// Packed unknowns of p at a random point: amplitudes in [-0.5, 1] (when free), increasing
+// times with gaps in [0.3, 2], free zero and hump ratios in [0.6, 1.6].
+std::vector<double> random_unknowns(const SquareProblem& p, std::mt19937& rng) {
+  std::uniform_real_distribution<double> amp(-0.5, 1.0), gap(0.3, 2.0), ratio(0.6, 1.6);
+  std::vector<double> z(unknown_count(p));
+  std::size_t k = 0;
+  if (p.fixed_amplitudes.empty())
+    for (std::size_t i = 0; i < p.impulses; ++i) z[k++] = amp(rng);
+  double t = 0.0;
+  for (std::size_t i = 1; i < p.impulses; ++i) z[k++] = (t += gap(rng));
+  for (; k < z.size(); ++k) z[k] = ratio(rng);
+  return z;
+}
+
 }  // namespace
 
 TEST(SquareJacobian, FreeAmplitudesHumpAtModelWithFreeZerosAndHumps) {
@@ -282,8 +296,7 @@ TEST(WeightedHessian, MatchesDifferencesOfTheJacobian) {
   }
   const unsigned seed = 7301;
   std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> amp(-0.5, 1.0), gap(0.3, 2.0), ratio(0.6, 1.6),
-      weight(-2.0, 2.0), zeta(0.0, 0.2);
+  std::uniform_real_distribution<double> weight(-2.0, 2.0), zeta(0.0, 0.2);
   for (std::size_t c = 0; c < problems.size(); ++c) {
     const SquareProblem& p = problems[c];
     ASSERT_TRUE(has_analytic_hessian(p));
@@ -291,13 +304,7 @@ TEST(WeightedHessian, MatchesDifferencesOfTheJacobian) {
     for (int trial = 0; trial < 5; ++trial) {
       SCOPED_TRACE("seed " + std::to_string(seed) + " problem " + std::to_string(c) + " trial " +
                    std::to_string(trial));
-      std::vector<double> z(m);
-      std::size_t k = 0;
-      if (p.fixed_amplitudes.empty())
-        for (std::size_t i = 0; i < p.impulses; ++i) z[k++] = amp(rng);
-      double t = 0.0;
-      for (std::size_t i = 1; i < p.impulses; ++i) z[k++] = (t += gap(rng));
-      for (; k < m; ++k) z[k] = ratio(rng);
+      const std::vector<double> z = random_unknowns(p, rng);
       std::vector<double> w(e);
       for (double& x : w) x = weight(rng);
       const double zt = zeta(rng);
@@ -376,21 +383,14 @@ TEST(SquareJacobian, JacobianPassValuesEqualTheResiduals) {
   using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   const unsigned seed = 20261214;
   std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> amp(-0.5, 1.0), gap(0.3, 2.0), ratio(0.6, 1.6),
-      zeta(0.0, 0.25);
+  std::uniform_real_distribution<double> zeta(0.0, 0.25);
   for (std::size_t c = 0; c < problems.size(); ++c) {
     const SquareProblem& p = problems[c];
     const std::size_t m = unknown_count(p), e = equation_count(p);
     for (int trial = 0; trial < 8; ++trial) {
       SCOPED_TRACE("seed " + std::to_string(seed) + " problem " + std::to_string(c) + " trial " +
                    std::to_string(trial));
-      std::vector<double> z(m);
-      std::size_t k = 0;
-      if (p.fixed_amplitudes.empty())
-        for (std::size_t i = 0; i < p.impulses; ++i) z[k++] = amp(rng);
-      double t = 0.0;
-      for (std::size_t i = 1; i < p.impulses; ++i) z[k++] = (t += gap(rng));
-      for (; k < m; ++k) z[k] = ratio(rng);
+      const std::vector<double> z = random_unknowns(p, rng);
       const double zt = zeta(rng);
       std::vector<double> alone(e), with(e);
       RowMatrix jac(e, m);
