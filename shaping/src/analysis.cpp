@@ -20,9 +20,15 @@ void validate_mode(const char* where, double frequency_hz, double zeta) {
   require_damping(where, "zeta", zeta);
 }
 
+// |v| as sqrt(Re^2 + Im^2): the vibration sums are O(1) (|v| <= sum |A_i|), so hypot's
+// overflow guard (std::abs of a complex) buys nothing and cost as much as a short sum.
+double magnitude(std::complex<double> v) {
+  return std::sqrt(std::norm(v));
+}
+
 // exp(-zeta w t_n) |sum A_i exp(zeta w t_i) exp(i w_d t_i)| for w in rad/s.
 double unnormalised_residual(const ImpulseSequence& seq, double w, double zeta) {
-  return std::abs(vibration_vector(seq.impulses(), w / kTwoPi, zeta, seq.last_time_s()));
+  return magnitude(vibration_vector(seq.impulses(), w / kTwoPi, zeta, seq.last_time_s()));
 }
 
 }  // namespace
@@ -62,7 +68,7 @@ double residual_slope(const ImpulseSequence& seq, double frequency_hz, double ze
     dc += e * (-zeta * (tn - imp.time_s) * cs - q * imp.time_s * sn);
     ds += e * (-zeta * (tn - imp.time_s) * sn + q * imp.time_s * cs);
   }
-  const double mag = std::hypot(c, s);
+  const double mag = magnitude({c, s});
   if (mag == 0.0) return 0.0;
   return w * (c * dc + s * ds) / (mag * std::abs(seq.gain()));
 }
@@ -129,7 +135,7 @@ void residual_vibration_grid(const ImpulseSequence& seq, double f_lo_hz, double 
       sum += term[i];
       term[i] *= step[i];
     }
-    residual_out[k] = std::abs(sum) / g;
+    residual_out[k] = magnitude(sum) / g;
   }
 }
 
