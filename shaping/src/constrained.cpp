@@ -594,9 +594,10 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
     mu = jac.transpose().completeOrthogonalDecomposition().solve(-grad_f);
     return g.allFinite() && mu.allFinite();
   };
-  // At most 12 steps here: far from the manifold the steps crawl (|g| falling by a few per
-  // cent), and KKT Newton gets there faster than more of them would.
-  if (!restore(std::min(problem.max_iterations, 12)))
+  // At most 20 steps here: far from the manifold the steps crawl (|g| falling by a few per
+  // cent), and KKT Newton gets there faster than more of them would. (12 lost one bench-grid
+  // SI design, 8 three of an off-grid scan of 354 SI and FS designs.)
+  if (!restore(std::min(problem.max_iterations, 20)))
     return no_solution("the constraints are not finite or singular at the start");
 
   auto kkt_residual = [&](const Eigen::VectorXd& gv, const RowMatrix& jv,
@@ -612,13 +613,6 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
   const bool analytic = has_analytic_hessian(eqp);
   bool converged = false;
   int restarts = 0;
-  // Watchdog: up to kRelaxedSteps full Newton steps in a row may raise |KKT residual| to at
-  // most kRelax times the smallest seen (the residual of a far start is dominated by the least
-  // squares multipliers' stationarity error, and a monotone search on it crawls there).
-  constexpr int kRelaxedSteps = 3;
-  constexpr double kRelax = 10.0;
-  int relaxed_left = kRelaxedSteps;
-  double best_residual = res.norm();
   for (int it = 0; it < problem.max_iterations; ++it) {
     if (res.tail(k).lpNorm<Eigen::Infinity>() <= 1e-13 &&
         res.head(m).lpNorm<Eigen::Infinity>() <= 1e-11) {
@@ -662,13 +656,7 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
         ar.eval(xt, gp, jp);
         ++sol.jacobian_evaluations;
         const Eigen::VectorXd rt = kkt_residual(gp, jp, mt);
-        if (!rt.allFinite()) continue;
-        const double r = rt.norm();
-        const bool relaxed =
-            lambda == 1.0 && delta == 0.0 && relaxed_left > 0 && r < kRelax * best_residual;
-        if (r < norm0 || relaxed) {
-          relaxed_left = r < norm0 ? kRelaxedSteps : relaxed_left - 1;
-          best_residual = std::min(best_residual, r);
+        if (rt.allFinite() && rt.norm() < norm0) {
           x = xt;
           mu = mt;
           g = gp;
