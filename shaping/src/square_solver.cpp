@@ -495,7 +495,8 @@ SquareState unpack(const Layout& L, const Eigen::VectorXd& z, double w_m) {
 double newton(Eigen::VectorXd& z, const Layout& L, double zeta, int& iterations) {
   Eigen::VectorXd f, ft;
   Eigen::MatrixXd jac = jacobian(z, L, zeta, &f), jt;
-  bool jac_at_z = true;  // jac is the Jacobian at z
+  bool jac_at_z = true;    // jac is the Jacobian at z
+  bool full_steps = true;  // the last step was a full one
   for (int it = 0; it < 30 && f.lpNorm<Eigen::Infinity>() > 1e-14; ++it) {
     if (!jac_at_z) jac = jacobian(z, L, zeta);
     const Eigen::VectorXd step = jac.partialPivLu().solve(-f);
@@ -505,9 +506,10 @@ double newton(Eigen::VectorXd& z, const Layout& L, double zeta, int& iterations)
     bool improved = false;
     for (int ls = 0; ls < 30; ++ls, lambda *= 0.5) {
       Eigen::VectorXd trial = z + lambda * step;
-      // The full step evaluates the Jacobian with the residuals (one pass; it is usually
-      // taken), shorter ones the residuals alone.
-      if (ls == 0) {
+      // The full step evaluates the Jacobian with the residuals (one pass) while full steps
+      // are being taken; shorter ones, and the full step after a shortened one, the residuals
+      // alone (a refused trial's Jacobian would be wasted).
+      if (ls == 0 && full_steps) {
         jt = jacobian(trial, L, zeta, &ft);
       } else {
         ft = residuals(trial, L, zeta);
@@ -515,7 +517,8 @@ double newton(Eigen::VectorXd& z, const Layout& L, double zeta, int& iterations)
       if (ft.allFinite() && ft.norm() < norm0) {
         z = trial;
         f = ft;
-        jac_at_z = ls == 0;
+        jac_at_z = ls == 0 && full_steps;
+        full_steps = ls == 0;
         if (jac_at_z) jac.swap(jt);
         improved = true;
         break;
