@@ -51,6 +51,16 @@ quell::shaping::ShaperSpec spec(double f, double z, double v = 0.05, double p = 
   return s;
 }
 
+// A band design (solve_si / solve_fs call) as a case that counts its active-set answers.
+template <class Design>
+Case counted(Design design, int* fast) {
+  return [design, fast] {
+    const auto r = design();
+    if (r && r->active_set) ++*fast;
+    return r.has_value();
+  };
+}
+
 std::vector<Case> closed_form_cases() {
   std::vector<Case> c;
   for (auto fam : {quell::shaping::Family::kZv, quell::shaping::Family::kZvd,
@@ -95,11 +105,7 @@ std::vector<Case> si_cases(quell::shaping::BandSolver solver, int* fast) {
   for (double I : {0.05, 0.2, 0.3, 0.5, 0.8})
     for (double z : {0.0, 0.05, 0.1})
       for (double v : {0.03, 0.05})
-        c.push_back([=] {
-          const auto r = quell::shaping::solve_si(1.0, z, v, I, solver);
-          if (r && r->active_set) ++*fast;
-          return r.has_value();
-        });
+        c.push_back(counted([=] { return quell::shaping::solve_si(1.0, z, v, I, solver); }, fast));
   return c;
 }
 
@@ -108,11 +114,9 @@ std::vector<Case> fs_cases(quell::shaping::BandSolver solver, int* fast) {
   std::vector<Case> c;
   for (double w : {0.1, 0.3, 0.6})
     for (double z : {0.0, 0.1})
-      c.push_back([=] {
-        const auto r = quell::shaping::solve_fs(1.0 - w / 2, 1.0 + w / 2, z, 0.05, 9, solver);
-        if (r && r->active_set) ++*fast;
-        return r.has_value();
-      });
+      c.push_back(counted(
+          [=] { return quell::shaping::solve_fs(1.0 - w / 2, 1.0 + w / 2, z, 0.05, 9, solver); },
+          fast));
   return c;
 }
 
@@ -184,13 +188,19 @@ void BM_Design_ThreeModeZvdDirect(benchmark::State& s) {
   run_grid(s, three_mode_cases());
 }
 
+// "fast_share": the fraction of a grid's `cases` designs the fast path answered (`fast`
+// counted them over all iterations).
+void set_fast_share(benchmark::State& s, int fast, std::size_t cases) {
+  s.counters["fast_share"] = static_cast<double>(fast) /
+                             (static_cast<double>(cases) * static_cast<double>(s.iterations()));
+}
+
 // Default SI (active-set fast path, SLSQP fallback) and the SLSQP-only baseline on the same
-// grid; "fast_share" is the fraction of designs the fast path answered (per iteration).
+// grid, with the fast path's share.
 void si_grid(benchmark::State& s, quell::shaping::BandSolver solver) {
   int fast = 0;
   run_grid(s, si_cases(solver, &fast));
-  s.counters["fast_share"] =
-      static_cast<double>(fast) / (30.0 * static_cast<double>(s.iterations()));
+  set_fast_share(s, fast, 30);
 }
 void BM_Design_Si(benchmark::State& s) {
   si_grid(s, quell::shaping::BandSolver::kFast);
@@ -202,14 +212,39 @@ void BM_Design_Si_Slsqp(benchmark::State& s) {
 void fs_grid(benchmark::State& s, quell::shaping::BandSolver solver) {
   int fast = 0;
   run_grid(s, fs_cases(solver, &fast));
-  s.counters["fast_share"] =
-      static_cast<double>(fast) / (6.0 * static_cast<double>(s.iterations()));
+  set_fast_share(s, fast, 6);
 }
 void BM_Design_Fs(benchmark::State& s) {
   fs_grid(s, quell::shaping::BandSolver::kFast);
 }
 void BM_Design_Fs_Slsqp(benchmark::State& s) {
   fs_grid(s, quell::shaping::BandSolver::kSlsqp);
+}
+// Off the tuning grid: the fast paths' heuristics were tuned on the grids above, so their
+// share is also measured on a wider scan that shares no point with them (a change that helps
+// the grid and loses here is tuned to the grid). SI: I = 0.07, 0.14, ..., 1.05 x zeta in
+// {0, 0.03, 0.07, 0.12, 0.2} x V in {0.02, 0.04, 0.05, 0.1} (300); FS: widths 0.05-0.7 x
+// zeta in {0, 0.05, 0.12} x 5, 9, 15 samples at V = 0.05 (54). "fast_share" as above.
+void BM_Design_Si_OffGrid(benchmark::State& s) {
+  int fast = 0;
+  std::vector<Case> c;
+  for (int i = 1; i <= 15; ++i)
+    for (double z : {0.0, 0.03, 0.07, 0.12, 0.2})
+      for (double v : {0.02, 0.04, 0.05, 0.1})
+        c.push_back(counted([=] { return quell::shaping::solve_si(1.0, z, v, 0.07 * i); }, &fast));
+  run_grid(s, c);
+  set_fast_share(s, fast, c.size());
+}
+void BM_Design_Fs_OffGrid(benchmark::State& s) {
+  int fast = 0;
+  std::vector<Case> c;
+  for (double w : {0.05, 0.15, 0.25, 0.4, 0.55, 0.7})
+    for (double z : {0.0, 0.05, 0.12})
+      for (std::size_t n : {5, 9, 15})
+        c.push_back(counted(
+            [=] { return quell::shaping::solve_fs(1 - w / 2, 1 + w / 2, z, 0.05, n); }, &fast));
+  run_grid(s, c);
+  set_fast_share(s, fast, c.size());
 }
 void BM_Design_Ls(benchmark::State& s) {
   run_grid(s, ls_cases());
@@ -223,9 +258,7 @@ void BM_Ls_Slsqp(benchmark::State& s) {
 void negative_limited_grid(benchmark::State& s, bool limited, quell::shaping::BandSolver solver) {
   int fast = 0;
   run_grid(s, negative_limited_cases(limited, solver, &fast));
-  if (limited)
-    s.counters["fast_share"] =
-        static_cast<double>(fast) / (6.0 * static_cast<double>(s.iterations()));
+  if (limited) set_fast_share(s, fast, 6);
 }
 void BM_Design_NegEi_Limited(benchmark::State& s) {
   negative_limited_grid(s, true, quell::shaping::BandSolver::kFast);
@@ -283,6 +316,8 @@ BENCHMARK(BM_Design_Si)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_Design_Si_Slsqp)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_Design_Fs)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_Design_Fs_Slsqp)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_Design_Si_OffGrid)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_Design_Fs_OffGrid)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_Design_Ls)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Ls_Qp)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Ls_Slsqp)->Unit(benchmark::kMillisecond);
