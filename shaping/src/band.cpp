@@ -115,6 +115,15 @@ class WidestBands {
   std::array<Entry, 7> entries_{};
 };
 
+// Whether a band of `width` is narrow for n impulses: within a quarter of the way from the
+// widest (n - 1)-impulse shaper's width to the n-impulse one's, where the optimum has no
+// active hump and the spread start (spread_start) is the nearer one.
+bool narrow_band(std::size_t n, double width, WidestBands& bands) {
+  if (n <= 2) return false;
+  const double w1 = bands.band(n - 1).width, w2 = bands.band(n).width;
+  return width < w1 + 0.25 * (w2 - w1);
+}
+
 // Fewest impulses whose widest undamped shaper reaches width I at level vtol.
 int impulse_rule(double insensitivity, WidestBands& bands) {
   for (std::size_t n = 2; n <= 8; ++n)
@@ -431,16 +440,11 @@ std::optional<BandShaper> si_active_from(std::size_t n, double f_m, double zeta,
 // dearer.) Each failed attempt costs a KKT Newton run (0.1-1 ms), far less than SLSQP.
 std::optional<BandShaper> si_active(std::size_t n, double f_m, double zeta, double vtol, double lo,
                                     double hi, WidestBands& bands) {
-  // Narrow bands (within a quarter of the way from the widest (n - 1)-impulse shaper's width
-  // to the n-impulse one's): the spread start (spread_start) first, the shape of the optimum
-  // when no hump is active, which the stretched widest shaper (built around humps) is far
-  // from. Tried first there, last elsewhere.
+  // Narrow bands (narrow_band) try the spread start first, the shape of the optimum when no
+  // hump is active, which the stretched widest shaper (built around humps) is far from; other
+  // bands try it last.
   const SquareState equal = spread_start(n, f_m, zeta);
-  bool narrow = false;
-  if (n > 2) {
-    const double w1 = bands.band(n - 1).width, w2 = bands.band(n).width;
-    narrow = hi - lo < w1 + 0.25 * (w2 - w1);
-  }
+  const bool narrow = narrow_band(n, hi - lo, bands);
   const SquareState st = stretched_start(n, f_m, lo, hi, bands);
   const ImpulseSequence start = sequence_of(st);
   bool low = residual_vibration(start, lo * f_m, zeta) >= 0.9 * vtol;
@@ -539,19 +543,18 @@ std::optional<BandShaper> fs_active_from(std::size_t n, double f_m, double zeta,
   return std::nullopt;
 }
 
-// fs_active_from each of the SLSQP path's starts for n impulses (starts()), first with the
-// edges and the start's humps as the first rows, then with the edges only; the first that
-// settles wins.
+// fs_active_from each of the SLSQP path's starts for n impulses (starts()) and the spread
+// start, first with the edges and the start's humps as the first rows, then (when the start
+// had humps) with the edges only; the first that settles wins.
 std::optional<BandShaper> fs_active(std::size_t n, double f_m, double zeta, double vtol,
                                     const std::vector<VibrationLimit>& samples,
                                     WidestBands& bands) {
   const double lo = samples.front().ratio, hi = samples.back().ratio;
   std::vector<SquareState> from = starts(n, f_m, lo, hi, bands);
-  // Narrow bands (as in si_active) start from the spread impulses first, others last.
-  const SquareState spread = spread_start(n, f_m, zeta);
-  const bool narrow = n > 2 && hi - lo < bands.band(n - 1).width +
-                                             0.25 * (bands.band(n).width - bands.band(n - 1).width);
-  from.insert(narrow ? from.begin() : from.end(), spread);
+  // Narrow bands (narrow_band, as in si_active) start from the spread impulses first, others
+  // last.
+  from.insert(narrow_band(n, hi - lo, bands) ? from.begin() : from.end(),
+              spread_start(n, f_m, zeta));
   for (const SquareState& s : from) {
     bool had_humps = false;
     if (auto r = fs_active_from(n, f_m, zeta, vtol, samples, s, true, &had_humps)) return r;
