@@ -97,12 +97,8 @@ Expected<HumpEiSolution> solve_hump_ei(int humps, double frequency_hz, double ze
     if (auto ok = verify(*solved)) return ok;
   // A continuation step can land on another root (verify refuses it; which steps do moves
   // with rounding at high damping for Q >= 2): once more in steps a fifth as long.
-  if (zeta > 0.0) {
-    const Homotopy path{[&p](double) { return p; }, [zeta](double lam) { return lam * zeta; }};
-    auto fine = continue_along(path, frequency_hz, s0, std::min(1.0, 0.01 / zeta),
-                               std::min(1.0, 0.02 / zeta));
-    if (fine) return verify(*fine);
-  }
+  if (zeta > 0.0)
+    if (auto fine = continue_in_zeta(p, frequency_hz, 0.0, zeta, s0, 0.2)) return verify(*fine);
   if (!solved) return no_solution(solved.error().reason);
   return verify(*solved);
 }

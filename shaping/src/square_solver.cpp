@@ -686,14 +686,16 @@ void evaluate_weighted_hessian(const SquareProblem& problem, double zeta, const 
 
 Expected<SquareSolution> continue_in_zeta(const SquareProblem& problem, double frequency_hz,
                                           double zeta_from, double zeta_to,
-                                          const SquareState& start) {
+                                          const SquareState& start, double step_scale) {
   require_damping("shaping::continue_in_zeta", "zeta_from", zeta_from);
   require_damping("shaping::continue_in_zeta", "zeta_to", zeta_to);
+  require_in_range("shaping::continue_in_zeta", "step_scale", step_scale, 0.0, false, 1.0, true);
   const double span = std::abs(zeta_to - zeta_from);
   const Homotopy path{[&problem](double) { return problem; },
                       [=](double lam) { return zeta_from + lam * (zeta_to - zeta_from); }};
-  auto r = continue_along(path, frequency_hz, start, span > 0 ? std::min(1.0, 0.05 / span) : 1.0,
-                          span > 0 ? std::min(1.0, 0.1 / span) : 1.0);
+  auto r = continue_along(path, frequency_hz, start,
+                          span > 0 ? std::min(1.0, 0.05 * step_scale / span) : 1.0,
+                          span > 0 ? std::min(1.0, 0.1 * step_scale / span) : 1.0);
   if (!r)
     return no_solution("continuation in zeta from " + format_number(zeta_from) + " to " +
                        format_number(zeta_to) + ": " + r.error().reason);

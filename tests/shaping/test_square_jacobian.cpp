@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <Eigen/Dense>
 
@@ -180,6 +181,15 @@ TEST(SquareJacobian, ContinuationInZetaStillConverges) {
   const auto solved = continue_in_zeta(p, 1.0, 0.0, 0.3, s0);
   ASSERT_TRUE(solved) << solved.error().reason;
   EXPECT_LT(solved->max_equation_error, 1e-12);
+  // Steps a fifth as long (hump_ei's retry) reach the same solution in more Newton steps.
+  const auto fine = continue_in_zeta(p, 1.0, 0.0, 0.3, s0, 0.2);
+  ASSERT_TRUE(fine) << fine.error().reason;
+  EXPECT_GT(fine->newton_iterations, solved->newton_iterations);
+  for (std::size_t i = 0; i < 3; ++i)
+    EXPECT_NEAR(fine->state.impulses[i].time_s, solved->state.impulses[i].time_s, 1e-10);
+  EXPECT_THAT([&] { (void)continue_in_zeta(p, 1.0, 0.0, 0.3, s0, 0.0); },
+              ::testing::ThrowsMessage<std::invalid_argument>(
+                  ::testing::HasSubstr("shaping::continue_in_zeta: step_scale")));
 }
 
 TEST(SquareJacobian, RigidBodyRowsOfConstantAmplitudeShapers) {

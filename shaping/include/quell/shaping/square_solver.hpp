@@ -110,10 +110,11 @@ Expected<SquareSolution> continue_along(const Homotopy& path, double frequency_h
                                         double max_step = 0.5);
 
 /// Continuation in damping from zeta_from to zeta_to (continue_along with steps of 0.05 in
-/// zeta growing to 0.1).
+/// zeta growing to 0.1, each times step_scale in (0, 1]: smaller steps for a path where a
+/// step can land on another root).
 Expected<SquareSolution> continue_in_zeta(const SquareProblem& problem, double frequency_hz,
                                           double zeta_from, double zeta_to,
-                                          const SquareState& start);
+                                          const SquareState& start, double step_scale = 1.0);
 
 /// The equations of a problem that need not be square: the equality constraints of the
 /// constrained designer (constrained.hpp). `unknowns` are packed as the solver packs them:
