@@ -371,6 +371,18 @@ std::optional<BandShaper> si_active_from(std::size_t n, double f_m, double zeta,
     if (!sol || !positive_and_ordered(sol->state)) return std::nullopt;
     state = sol->state;
     humps = state.hump_ratios;
+    // A hump row stands for an interior maximum: one the solver moved out of the band holds
+    // the curve at vtol where nothing asks for it (a KKT point longer than the optimum). It
+    // leaves, and the edge it crossed joins.
+    {
+      const auto outside = std::find_if(humps.begin(), humps.end(),
+                                        [lo, hi](double r) { return !(r > lo && r < hi); });
+      if (outside != humps.end()) {
+        (*outside <= lo ? low_edge : high_edge) = true;
+        humps.erase(outside);
+        continue;
+      }
+    }
     // Rows: unity gain, (level, slope) per hump, then the edges.
     double worst = -1e-9;
     int drop = -1;  // hump index, or humps.size() + edge position

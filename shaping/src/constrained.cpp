@@ -599,82 +599,173 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
   // SI design, 8 three of an off-grid scan of 354 SI and FS designs.)
   if (!restore(std::min(problem.max_iterations, 20)))
     return no_solution("the constraints are not finite or singular at the start");
+  const Eigen::VectorXd restored = x, restored_mu = mu, restored_g = g;
+  const RowMatrix restored_jac = jac;
 
-  auto kkt_residual = [&](const Eigen::VectorXd& gv, const RowMatrix& jv,
-                          const Eigen::VectorXd& mv) {
-    Eigen::VectorXd r(m + k);
-    r.head(m) = grad_f + jv.transpose() * mv;
-    r.tail(k) = gv;
-    return r;
-  };
-  Eigen::VectorXd res = kkt_residual(g, jac, mu);
-  Eigen::MatrixXd kkt = Eigen::MatrixXd::Zero(m + k, m + k);
+  // Reduced-gradient Newton on the manifold g = 0 (a feasible-path method): at a point on it,
+  // the step is Newton's in the tangent space Z (null space of J) on the Lagrangian, whose
+  // Hessian carries the rows' curvature, its eigenvalues taken by magnitude (floored) so the
+  // step descends where the reduced Hessian is indefinite; the trial point is brought back
+  // onto the rows by minimum-norm Newton and kept when tau_n falls (Armijo), or, once the
+  // reduced gradient is small, when the restore converges (tau_n's change is then below its
+  // rounding). Monotone in tau_n on the manifold: from a far start it descends instead of
+  // trading the KKT residual's two parts against each other.
   Eigen::MatrixXd hs(m, m);
   const bool analytic = has_analytic_hessian(eqp);
+  auto lagrangian_hessian = [&] {
+    // Hessian of mu^T g (tau_n is linear): analytic, or (equations the analytic Hessian does
+    // not cover) forward differences of J^T mu.
+    if (analytic) {
+      ar.hessian(x, mu, hs);
+      return;
+    }
+    const Eigen::VectorXd jt_mu = jac.transpose() * mu;
+    for (Eigen::Index c = 0; c < m; ++c) {
+      Eigen::VectorXd xp = x;
+      const double h = 1e-7 * std::max(1.0, std::abs(x(c)));
+      xp(c) += h;
+      ar.eval(xp, gp, jp);
+      ++sol.jacobian_evaluations;
+      hs.col(c) = (jp.transpose() * mu - jt_mu) / h;
+    }
+    hs = (0.5 * (hs + hs.transpose())).eval();
+  };
+  // Minimum-norm Newton from xt onto the rows (gt, jt its rows on return): true when
+  // |g| <= 1e-13 within 8 steps; false as soon as a step fails to cut |g| fourfold (Newton
+  // that close to the manifold converges quadratically; a slower one means the trial point is
+  // too far out, and a shorter step is cheaper than more restore steps).
+  auto onto = [&](Eigen::VectorXd& xt, Eigen::VectorXd& gt, RowMatrix& jt) {
+    double previous = std::numeric_limits<double>::infinity();
+    for (int s = 0;; ++s) {
+      ar.eval(xt, gt, jt);
+      ++sol.jacobian_evaluations;
+      if (!gt.allFinite()) return false;
+      const double norm = gt.lpNorm<Eigen::Infinity>();
+      if (norm <= 1e-13) return true;
+      if (s >= 8 || norm > 0.25 * previous) return false;
+      previous = norm;
+      const Eigen::VectorXd step = jt.completeOrthogonalDecomposition().solve(-gt);
+      if (!step.allFinite()) return false;
+      xt += step;
+    }
+  };
+  // Longest tangent step (packed unknowns): halved with each shortened step, doubled back
+  // towards kMaxStep after a full one.
+  constexpr double kMaxStep = 0.5;
+  double radius = kMaxStep;
+  Eigen::VectorXd stat = grad_f + jac.transpose() * mu;
   bool converged = false;
-  int restarts = 0;
-  for (int it = 0; it < problem.max_iterations; ++it) {
-    if (res.tail(k).lpNorm<Eigen::Infinity>() <= 1e-13 &&
-        res.head(m).lpNorm<Eigen::Infinity>() <= 1e-11) {
+  const bool feasible = g.lpNorm<Eigen::Infinity>() <= 1e-10;
+  for (int it = 0; it < problem.max_iterations && feasible; ++it) {
+    if (g.lpNorm<Eigen::Infinity>() <= 1e-13 && stat.lpNorm<Eigen::Infinity>() <= 1e-11) {
       converged = true;
       break;
     }
-    // Hessian of the Lagrangian mu^T g (tau_n is linear): analytic, or (equations the
-    // analytic Hessian does not cover) forward differences of J^T mu.
-    if (analytic) {
-      ar.hessian(x, mu, hs);
-    } else {
-      const Eigen::VectorXd jt_mu = jac.transpose() * mu;
-      for (Eigen::Index c = 0; c < m; ++c) {
-        Eigen::VectorXd xp = x;
-        const double h = 1e-7 * std::max(1.0, std::abs(x(c)));
-        xp(c) += h;
-        ar.eval(xp, gp, jp);
-        ++sol.jacobian_evaluations;
-        kkt.block(0, c, m, 1) = (jp.transpose() * mu - jt_mu) / h;
-      }
-      hs = 0.5 * (kkt.topLeftCorner(m, m) + kkt.topLeftCorner(m, m).transpose());
-    }
-    kkt.topRightCorner(m, k) = jac.transpose();
-    kkt.bottomLeftCorner(k, m) = jac;
-    kkt.bottomRightCorner(k, k).setZero();
-    // The Newton step, backtracked on |KKT residual|. Far from the optimum the Hessian of the
-    // Lagrangian (with least-squares multipliers) can be indefinite and the step useless: then
-    // delta I is added to it (Levenberg), the step in the unknowns held to kMaxStep.
-    constexpr double kMaxStep = 0.5;
-    const double norm0 = res.norm();
+    const Eigen::HouseholderQR<Eigen::MatrixXd> qr(jac.transpose());
+    const Eigen::MatrixXd z =
+        (qr.householderQ() * Eigen::MatrixXd::Identity(m, m)).rightCols(m - k);
+    lagrangian_hessian();
+    const Eigen::MatrixXd hr = z.transpose() * hs * z;
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(hr);
+    if (es.info() != Eigen::Success) break;
+    Eigen::VectorXd lam = es.eigenvalues().cwiseAbs();
+    const double floor = std::max(1e-8 * lam.maxCoeff(), 1e-12);
+    lam = lam.cwiseMax(floor);
+    const Eigen::VectorXd gr = z.transpose() * grad_f;
+    const Eigen::VectorXd dz =
+        -(es.eigenvectors() * (es.eigenvectors().transpose() * gr).cwiseQuotient(lam));
+    Eigen::VectorXd d = z * dz;
+    // The last restore's remainder (|g| <= 1e-13 or a stalled start) is corrected with it.
+    d += jac.completeOrthogonalDecomposition().solve(-g);
+    if (!d.allFinite()) break;
+    if (d.norm() > radius) d *= radius / d.norm();
+    const double slope = gr.dot(dz);  // < 0: a descent direction in the tangent space
+    const bool local = stat.lpNorm<Eigen::Infinity>() <= 1e-6;
     bool improved = false;
-    for (double delta = 0.0; delta < 1e4 && !improved; delta = delta == 0.0 ? 1e-2 : 4.0 * delta) {
+    for (double alpha = 1.0; alpha > 1e-4 && !improved; alpha *= 0.5) {
+      Eigen::VectorXd xt = x + alpha * d;
+      if (!onto(xt, gp, jp)) continue;
+      if (xt(last) <= x(last) + 1e-4 * alpha * slope || (local && alpha == 1.0)) {
+        radius = alpha == 1.0 ? std::min(kMaxStep, 2.0 * radius) : alpha * d.norm();
+        x = xt;
+        g = gp;
+        jac = jp;
+        improved = true;
+      }
+    }
+    if (!improved) break;
+    mu = jac.transpose().completeOrthogonalDecomposition().solve(-grad_f);
+    stat = grad_f + jac.transpose() * mu;
+  }
+  // Off the manifold (the restore stalled) or where the descent stopped short: Newton on the
+  // KKT conditions from there, backtracked on the KKT residual, which needs no feasible
+  // point (it also walks onto the rows).
+  if (!converged) {
+    x = restored;
+    mu = restored_mu;
+    g = restored_g;
+    jac = restored_jac;
+    auto kkt_residual = [&](const Eigen::VectorXd& gv, const RowMatrix& jv,
+                            const Eigen::VectorXd& mv) {
+      Eigen::VectorXd r(m + k);
+      r.head(m) = grad_f + jv.transpose() * mv;
+      r.tail(k) = gv;
+      return r;
+    };
+    Eigen::VectorXd res = kkt_residual(g, jac, mu);
+    Eigen::MatrixXd kkt = Eigen::MatrixXd::Zero(m + k, m + k);
+    int restarts = 0;
+    for (int it = 0; it < problem.max_iterations && !converged; ++it) {
+      if (res.tail(k).lpNorm<Eigen::Infinity>() <= 1e-13 &&
+          res.head(m).lpNorm<Eigen::Infinity>() <= 1e-11) {
+        converged = true;
+        break;
+      }
+      lagrangian_hessian();
       kkt.topLeftCorner(m, m) = hs;
-      kkt.topLeftCorner(m, m).diagonal().array() += delta;
-      const Eigen::VectorXd step = kkt.partialPivLu().solve(-res);
-      if (!step.allFinite()) continue;
-      if (delta > 0.0 && step.head(m).norm() > kMaxStep) continue;
-      for (double lambda = 1.0; lambda > 1e-3; lambda *= 0.5) {
-        const Eigen::VectorXd xt = x + lambda * step.head(m);
-        const Eigen::VectorXd mt = mu + lambda * step.tail(k);
-        ar.eval(xt, gp, jp);
-        ++sol.jacobian_evaluations;
-        const Eigen::VectorXd rt = kkt_residual(gp, jp, mt);
-        if (rt.allFinite() && rt.norm() < norm0) {
-          x = xt;
-          mu = mt;
-          g = gp;
-          jac = jp;
-          res = rt;
-          improved = true;
-          break;
+      kkt.topRightCorner(m, k) = jac.transpose();
+      kkt.bottomLeftCorner(k, m) = jac;
+      kkt.bottomRightCorner(k, k).setZero();
+      // The Newton step, backtracked on |KKT residual|. Far from the optimum the Hessian of the
+      // Lagrangian (with least-squares multipliers) can be indefinite and the step useless: then
+      // delta I is added to it (Levenberg), the step in the unknowns held to kMaxStep.
+      const double norm0 = res.norm();
+      bool improved = false;
+      for (double delta = 0.0; delta < 1e4 && !improved;
+           delta = delta == 0.0 ? 1e-2 : 4.0 * delta) {
+        kkt.topLeftCorner(m, m) = hs;
+        kkt.topLeftCorner(m, m).diagonal().array() += delta;
+        const Eigen::VectorXd step = kkt.partialPivLu().solve(-res);
+        if (!step.allFinite()) continue;
+        if (delta > 0.0 && step.head(m).norm() > kMaxStep) continue;
+        for (double lambda = 1.0; lambda > 1e-3; lambda *= 0.5) {
+          const Eigen::VectorXd xt = x + lambda * step.head(m);
+          const Eigen::VectorXd mt = mu + lambda * step.tail(k);
+          ar.eval(xt, gp, jp);
+          ++sol.jacobian_evaluations;
+          const Eigen::VectorXd rt = kkt_residual(gp, jp, mt);
+          if (rt.allFinite() && rt.norm() < norm0) {
+            x = xt;
+            mu = mt;
+            g = gp;
+            jac = jp;
+            res = rt;
+            improved = true;
+            break;
+          }
         }
       }
+      ++sol.iterations;
+      // A stalled line search: back onto the constraints, fresh multipliers, go on (a few
+      // times at most).
+      if (!improved && (++restarts > 2 || !restore(10))) break;
+      if (!improved) res = kkt_residual(g, jac, mu);
     }
-    ++sol.iterations;
-    // A stalled line search: back onto the constraints, fresh multipliers, go on (a few
-    // times at most).
-    if (!improved && (++restarts > 2 || !restore(10))) break;
-    if (!improved) res = kkt_residual(g, jac, mu);
+    g = res.tail(k);
+    stat = res.head(m);
   }
-  sol.max_equation_error = res.tail(k).lpNorm<Eigen::Infinity>();
-  sol.max_stationarity = res.head(m).lpNorm<Eigen::Infinity>();
+  sol.max_equation_error = g.lpNorm<Eigen::Infinity>();
+  sol.max_stationarity = stat.lpNorm<Eigen::Infinity>();
   if (!converged && !(sol.max_equation_error <= 1e-12 && sol.max_stationarity <= 1e-9))
     return no_solution("KKT Newton did not converge (constraint error " +
                        format_number(sol.max_equation_error) + ", stationarity " +

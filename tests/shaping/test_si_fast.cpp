@@ -6,6 +6,7 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <gmock/gmock.h>
@@ -94,15 +95,15 @@ TEST(ActiveSet, TwoImpulseLowEdgeMatchesClosedForm) {
       ASSERT_EQ(r->multipliers.size(), 2u);
       EXPECT_GT(r->multipliers[1], 0.0);
       EXPECT_LE(r->max_equation_error, 1e-12);
-      // Started beyond that zero it finds the other KKT point, V(lo) = vtol on the rising side
-      // (t_2 = (pi - acos(vtol)) / (pi lo f)), whose multiplier has the wrong sign: the check
-      // the callers make before accepting a point.
+      // Started beyond that zero, next to the other KKT point (V(lo) = vtol on the rising side,
+      // t_2 = (pi - acos(vtol)) / (pi lo f), whose multiplier has the wrong sign), the descent
+      // on the manifold still ends at the minimum (Newton on the KKT conditions alone stopped
+      // at that other point).
       start.impulses[1].time_s = 0.65 / (lo * 2.0);
       const auto w = qs::solve_min_length_active(p, 2.0, 0.0, start);
       ASSERT_TRUE(w.has_value()) << w.error().reason;
-      EXPECT_NEAR(w->state.impulses[1].time_s,
-                  (quell::kPi - std::acos(vtol)) / (quell::kPi * lo * 2.0), 1e-12);
-      EXPECT_LT(w->multipliers[1], 0.0);
+      EXPECT_NEAR(w->state.impulses[1].time_s, t2, 1e-12) << lo << " " << vtol;
+      EXPECT_GT(w->multipliers[1], 0.0);
     }
   }
 }
@@ -160,9 +161,9 @@ TEST(SiFast, AgreesWithSlsqpOnSeededRequests) {
 }
 
 TEST(SiFast, TakenOnTheBenchGrid) {
-  // bench/bench_design.cpp's BM_Design_Si grid. The fast path answers 19 of the 30 (17 before
-  // the narrow-band start and the other edge sets; the rest go to SLSQP, see docs/shapers.md);
-  // fewer means a silent fallback.
+  // bench/bench_design.cpp's BM_Design_Si grid. The fast path answers 25 of the 30 (17 before
+  // the narrow-band start and the other edge sets, 19 before the descent on the manifold; the
+  // rest go to SLSQP, see docs/shapers.md); fewer means a silent fallback.
   // Each answer is cross-checked against SLSQP.
   int fast = 0, cases = 0;
   std::string which;
@@ -182,7 +183,24 @@ TEST(SiFast, TakenOnTheBenchGrid) {
         ASSERT_TRUE(b.has_value()) << where;
         EXPECT_NEAR(a->objective, b->objective, 1e-6 * b->objective) << where;
       }
-  EXPECT_GE(fast, 19) << "fast path on " << fast << " of " << cases << ":" << which;
+  EXPECT_GE(fast, 25) << "fast path on " << fast << " of " << cases << ":" << which;
+}
+
+TEST(SiFast, HumpRowsStayInsideTheBand) {
+  // Off-grid designs where the solver had moved a hump row's ratio past the band edge
+  // (1.1135 for a band ending at 1.105): a KKT point holding the curve at vtol outside the
+  // band, verified and 1.8e-4 (2.7e-3) longer than the optimum. The hump now leaves and its
+  // edge joins; the fast answer equals SLSQP's.
+  for (const auto& [I, z, v] : {std::tuple{0.21, 0.07, 0.04}, std::tuple{0.35, 0.12, 0.10}}) {
+    const std::string where =
+        "I " + std::to_string(I) + " zeta " + std::to_string(z) + " vtol " + std::to_string(v);
+    const auto a = qs::solve_si(1.0, z, v, I);
+    const auto b = qs::solve_si(1.0, z, v, I, qs::BandSolver::kSlsqp);
+    ASSERT_TRUE(a.has_value() && b.has_value()) << where;
+    EXPECT_TRUE(a->active_set) << where;
+    expect_valid_si(*a, 1.0, z, v, I, where);
+    EXPECT_NEAR(a->objective, b->objective, 1e-9 * b->objective) << where;
+  }
 }
 
 TEST(SiFast, DesignReportsTheSolver) {
@@ -195,8 +213,8 @@ TEST(SiFast, DesignReportsTheSolver) {
   EXPECT_EQ(s->method, qs::Method::kSolved);
   EXPECT_EQ(s->solver, "active-set");
   spec.mode = {1.0, 0.1};
-  spec.insensitivity = 0.3;
-  spec.vtol = 0.05;  // one it does not (three impulses, damped: no start settles)
+  spec.insensitivity = 0.2;
+  spec.vtol = 0.03;  // one it does not (three impulses, damped: no start settles)
   const auto t = qs::design(qs::Family::kSi, spec);
   ASSERT_TRUE(t.has_value()) << t.error().reason;
   EXPECT_EQ(t->solver, "slsqp");

@@ -102,14 +102,17 @@ struct ActiveSetSolution {
   int jacobian_evaluations = 0;
 };
 
-/// Newton on the KKT conditions of min tau_n subject to every row of `problem` (the Hessian
-/// of the Lagrangian analytic, evaluate_weighted_hessian, or by forward differences of the
-/// analytic Jacobians when the equalities have zero frequency derivatives, see
-/// has_analytic_hessian; the point and the multipliers converge quadratically when the
-/// active set is right). First a few
-/// minimum-norm Newton steps onto the constraints, then multipliers by least squares, then
-/// KKT Newton with a backtracking line search on the KKT residual. No solution when it does
-/// not converge (|g| <= 1e-12, stationarity <= 1e-9). The caller checks what the active set
+/// Minimum tau_n subject to every row of `problem` held as an equation. First a few
+/// minimum-norm Newton steps onto the rows; from a point on them, reduced-gradient Newton on
+/// the manifold (the tangent-space Newton step on the Lagrangian, its reduced Hessian's
+/// eigenvalues by magnitude so each step descends, the trial point restored onto the rows and
+/// kept when tau_n falls): monotone in tau_n, quadratic near a regular minimum. Where that does
+/// not converge (the restore stalled off the rows, or the descent stopped short), Newton on
+/// the KKT conditions from the restored start, backtracked on the KKT residual. The Hessian
+/// of the Lagrangian is analytic (evaluate_weighted_hessian), or forward differences of the
+/// analytic Jacobians when the equalities have zero frequency derivatives (see
+/// has_analytic_hessian). No solution when neither converges (|g| <= 1e-12,
+/// stationarity <= 1e-9). The caller checks what the active set
 /// leaves out (positivity, order, the band) and the multipliers' signs: a KKT point is only a
 /// candidate until verified.
 Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& problem,
