@@ -521,6 +521,29 @@ struct ActiveRows {
   }
 };
 
+// The minimum-norm solution of J v = rhs for a full-row-rank J (k x m, k < m):
+// v = J^T (J J^T)^-1 rhs by Cholesky of the small k x k Gram matrix; by complete orthogonal
+// decomposition when that is not positive definite (J rank-deficient).
+Eigen::VectorXd min_norm_solve(const RowMatrix& j, const Eigen::VectorXd& rhs) {
+  const Eigen::LLT<Eigen::MatrixXd> llt(j * j.transpose());
+  if (llt.info() == Eigen::Success) {
+    Eigen::VectorXd v = j.transpose() * llt.solve(rhs);
+    if (v.allFinite()) return v;
+  }
+  return j.completeOrthogonalDecomposition().solve(rhs);
+}
+
+// The least-squares multipliers of min tau_n on the rows: mu minimising |grad_f + J^T mu|,
+// i.e. (J J^T) mu = -J grad_f (same Gram matrix and fallback as min_norm_solve).
+Eigen::VectorXd least_squares_multipliers(const RowMatrix& j, const Eigen::VectorXd& grad_f) {
+  const Eigen::LLT<Eigen::MatrixXd> llt(j * j.transpose());
+  if (llt.info() == Eigen::Success) {
+    Eigen::VectorXd mu = llt.solve(-(j * grad_f));
+    if (mu.allFinite()) return mu;
+  }
+  return j.transpose().completeOrthogonalDecomposition().solve(-grad_f);
+}
+
 // The rows of `problem` (its equalities' equations, then at_level, then partial_sums).
 ActiveRows rows_of(const ActiveSetProblem& problem, double zeta) {
   ActiveRows ar;
@@ -583,7 +606,7 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
       ++sol.jacobian_evaluations;
       if (!g.allFinite()) return false;
       if (g.lpNorm<Eigen::Infinity>() < 1e-10) break;
-      const Eigen::VectorXd step = jac.completeOrthogonalDecomposition().solve(-g);
+      const Eigen::VectorXd step = min_norm_solve(jac, -g);
       if (!step.allFinite()) return false;
       const double lambda = ar.backtrack(x, step, g.norm(), gp, jp, sol.jacobian_evaluations);
       if (lambda == 0.0) break;  // no descent: leave the rest to KKT Newton
@@ -591,7 +614,7 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
     }
     ar.eval(x, g, jac);
     ++sol.jacobian_evaluations;
-    mu = jac.transpose().completeOrthogonalDecomposition().solve(-grad_f);
+    mu = least_squares_multipliers(jac, grad_f);
     return g.allFinite() && mu.allFinite();
   };
   // At most 20 steps here: far from the manifold the steps crawl (|g| falling by a few per
@@ -644,7 +667,7 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
       if (norm <= 1e-13) return true;
       if (s >= 8 || norm > 0.25 * previous) return false;
       previous = norm;
-      const Eigen::VectorXd step = jt.completeOrthogonalDecomposition().solve(-gt);
+      const Eigen::VectorXd step = min_norm_solve(jt, -gt);
       if (!step.allFinite()) return false;
       xt += step;
     }
@@ -676,7 +699,7 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
         -(es.eigenvectors() * (es.eigenvectors().transpose() * gr).cwiseQuotient(lam));
     Eigen::VectorXd d = z * dz;
     // The last restore's remainder (|g| <= 1e-13 or a stalled start) is corrected with it.
-    d += jac.completeOrthogonalDecomposition().solve(-g);
+    d += min_norm_solve(jac, -g);
     if (!d.allFinite()) break;
     if (d.norm() > radius) d *= radius / d.norm();
     const double slope = gr.dot(dz);  // < 0: a descent direction in the tangent space
@@ -694,7 +717,7 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
       }
     }
     if (!improved) break;
-    mu = jac.transpose().completeOrthogonalDecomposition().solve(-grad_f);
+    mu = least_squares_multipliers(jac, grad_f);
     stat = grad_f + jac.transpose() * mu;
   }
   // Off the manifold (the restore stalled) or where the descent stopped short: Newton on the
