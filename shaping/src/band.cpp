@@ -363,6 +363,10 @@ std::optional<BandShaper> si_active_from(std::size_t n, double f_m, double zeta,
     p.equalities.free_humps = humps.size();
     if (low_edge) p.at_level.push_back({lo, zeta, vtol});
     if (high_edge) p.at_level.push_back({hi, zeta, vtol});
+    // The edges not held are watched: the descent stops where it would take one above vtol,
+    // and that edge joins the set (from that point).
+    if (!low_edge) p.watch.push_back({lo, zeta, vtol});
+    if (!high_edge) p.watch.push_back({hi, zeta, vtol});
     if (equation_count(p.equalities) + p.at_level.size() >= unknown_count(p.equalities))
       return std::nullopt;
     state.zero_ratios.clear();
@@ -371,6 +375,10 @@ std::optional<BandShaper> si_active_from(std::size_t n, double f_m, double zeta,
     if (!sol || !positive_and_ordered(sol->state)) return std::nullopt;
     state = sol->state;
     humps = state.hump_ratios;
+    if (sol->blocked >= 0) {
+      (p.watch[static_cast<std::size_t>(sol->blocked)].ratio == lo ? low_edge : high_edge) = true;
+      continue;
+    }
     // A hump row stands for an interior maximum: one the solver moved out of the band holds
     // the curve at vtol where nothing asks for it (a KKT point longer than the optimum). It
     // leaves, and the edge it crossed joins.

@@ -578,6 +578,7 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
   constexpr const char* kWhere = "shaping::solve_min_length_active";
   const SquareProblem& eqp = problem.equalities;
   check_free_amplitude_problem(kWhere, frequency_hz, zeta, eqp, problem.at_level, "at_level");
+  check_free_amplitude_problem(kWhere, frequency_hz, zeta, eqp, problem.watch, "watch");
   check_partial_sums(kWhere, problem);
   require_in_range(kWhere, "max_iterations", problem.max_iterations, 1, true, 1000, true);
 
@@ -590,6 +591,13 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
   const std::vector<double> packed = pack_state(eqp, start, frequency_hz);
   Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(packed.data(), m);
   const auto last = static_cast<Eigen::Index>(2 * ar.n - 2);  // tau_n's column
+  const SquareProblem watch_vectors = vector_problem(ar.n, problem.watch);
+  Eigen::Array<bool, Eigen::Dynamic, 1> watched(static_cast<Eigen::Index>(problem.watch.size()));
+  if (watched.size() > 0) {
+    Eigen::VectorXd at_start(watched.size());
+    limit_rows(watch_vectors, problem.watch, zeta, x.data(), at_start.data(), nullptr);
+    watched = at_start.array() <= 0.0;
+  }
   Eigen::VectorXd grad_f = Eigen::VectorXd::Zero(m);
   grad_f(last) = 1.0;
 
@@ -679,7 +687,16 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
   Eigen::VectorXd stat = grad_f + jac.transpose() * mu;
   bool converged = false;
   const bool feasible = g.lpNorm<Eigen::Infinity>() <= 1e-10;
-  for (int it = 0; it < problem.max_iterations && feasible; ++it) {
+  // The watched limits (problem.watch): those within their level at the start; the first to
+  // rise above it at a descent step blocks.
+  auto check_watch = [&] {
+    if (!watched.any()) return;
+    Eigen::VectorXd now(watched.size());
+    limit_rows(watch_vectors, problem.watch, zeta, x.data(), now.data(), nullptr);
+    for (Eigen::Index j = 0; j < now.size() && sol.blocked < 0; ++j)
+      if (watched(j) && now(j) > 0.0) sol.blocked = static_cast<int>(j);
+  };
+  for (int it = 0; it < problem.max_iterations && feasible && sol.blocked < 0; ++it) {
     if (g.lpNorm<Eigen::Infinity>() <= 1e-13 && stat.lpNorm<Eigen::Infinity>() <= 1e-11) {
       converged = true;
       break;
@@ -719,11 +736,12 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
     if (!improved) break;
     mu = least_squares_multipliers(jac, grad_f);
     stat = grad_f + jac.transpose() * mu;
+    check_watch();
   }
   // Off the manifold (the restore stalled) or where the descent stopped short: Newton on the
   // KKT conditions from there, backtracked on the KKT residual, which needs no feasible
   // point (it also walks onto the rows).
-  if (!converged) {
+  if (!converged && sol.blocked < 0) {
     x = restored;
     mu = restored_mu;
     g = restored_g;
@@ -789,7 +807,8 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
   }
   sol.max_equation_error = g.lpNorm<Eigen::Infinity>();
   sol.max_stationarity = stat.lpNorm<Eigen::Infinity>();
-  if (!converged && !(sol.max_equation_error <= 1e-12 && sol.max_stationarity <= 1e-9))
+  if (!converged && sol.blocked < 0 &&
+      !(sol.max_equation_error <= 1e-12 && sol.max_stationarity <= 1e-9))
     return no_solution("KKT Newton did not converge (constraint error " +
                        format_number(sol.max_equation_error) + ", stationarity " +
                        format_number(sol.max_stationarity) + ")");

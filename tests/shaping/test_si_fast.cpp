@@ -131,6 +131,50 @@ TEST(ActiveSet, RejectsMalformedProblems) {
   EXPECT_THAT(
       [&] { (void)qs::solve_min_length_active(p, -1.0, 0.0, start); },
       ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("frequency_hz")));
+  p.watch = {{1.1, 0.0, 0.0}};
+  EXPECT_THAT([&] { (void)qs::solve_min_length_active(p, 1.0, 0.0, start); },
+              ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("watch.level")));
+}
+
+TEST(ActiveSet, WatchedLimitBlocksTheDescent) {
+  // Three impulses, unity gain and V = vtol at the low edge of [0.85, 1.15] held as rows, the
+  // high edge watched. From three equal impulses 0.3 s apart (the high edge within vtol) the
+  // descent to a shorter shaper takes the high edge above vtol: the solver returns the first
+  // point where it is, on the rows, with blocked = 0 (the caller then holds that edge too).
+  const double vtol = 0.05;
+  qs::SquareState start;
+  start.impulses = {{0.0, 1.0 / 3}, {0.3, 1.0 / 3}, {0.6, 1.0 / 3}};
+  qs::ActiveSetProblem p;
+  p.equalities.impulses = 3;
+  p.equalities.at_model = qs::ModelCondition::kNone;
+  p.at_level = {{0.85, 0.0, vtol}};
+  p.watch = {{1.15, 0.0, vtol}};
+  const qs::ImpulseSequence s0(start.impulses);
+  ASSERT_LE(qs::residual_vibration(s0, 1.15, 0.0), vtol);
+  const auto r = qs::solve_min_length_active(p, 1.0, 0.0, start);
+  ASSERT_TRUE(r.has_value()) << r.error().reason;
+  EXPECT_EQ(r->blocked, 0);
+  EXPECT_LE(r->max_equation_error, 1e-12);
+  const qs::ImpulseSequence s(r->state.impulses);
+  EXPECT_NEAR(qs::residual_vibration(s, 0.85, 0.0), vtol, 1e-12);
+  EXPECT_GT(qs::residual_vibration(s, 1.15, 0.0), vtol);
+  EXPECT_LT(s.duration_s(), s0.duration_s());
+  // Without the watch it runs on to a KKT point of the low-edge rows alone, one that breaks
+  // the high-edge limit: what the caller would only find out afterwards.
+  p.watch.clear();
+  const auto free = qs::solve_min_length_active(p, 1.0, 0.0, start);
+  ASSERT_TRUE(free.has_value()) << free.error().reason;
+  EXPECT_EQ(free->blocked, -1);
+  EXPECT_GT(qs::residual_vibration(qs::ImpulseSequence(free->state.impulses), 1.15, 0.0), vtol);
+  // A watched limit above its level at the start is not watched: [0.95, 1.05] from three
+  // impulses a third of a second apart (V = 0.0585 at 1.05) runs to the end.
+  start.impulses = {{0.0, 1.0 / 3}, {1.0 / 3, 1.0 / 3}, {2.0 / 3, 1.0 / 3}};
+  p.at_level = {{0.95, 0.0, vtol}};
+  p.watch = {{1.05, 0.0, vtol}};
+  ASSERT_GT(qs::residual_vibration(qs::ImpulseSequence(start.impulses), 1.05, 0.0), vtol);
+  const auto late = qs::solve_min_length_active(p, 1.0, 0.0, start);
+  ASSERT_TRUE(late.has_value()) << late.error().reason;
+  EXPECT_EQ(late->blocked, -1);
 }
 
 TEST(SiFast, AgreesWithSlsqpOnSeededRequests) {

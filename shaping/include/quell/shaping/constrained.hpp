@@ -85,6 +85,13 @@ struct ActiveSetProblem {
   SquareProblem equalities;              ///< unity gain, the family's equations, free humps...
   std::vector<VibrationLimit> at_level;  ///< |V(ratio, zeta)| = level (active limits, edges)
   std::vector<ActivePartialSum> partial_sums;
+  /// Limits not held as rows but wanted (|V(ratio, zeta)| <= level): the descent on the
+  /// manifold stops at the first step that takes one of them above its level, and returns
+  /// that point with ActiveSetSolution::blocked set (an active-set method's blocking
+  /// constraint: the caller adds it and goes on from there). Only limits within their level at
+  /// the start are watched, and only by the descent (not by the restore onto the rows or the
+  /// KKT Newton fallback). solve_min_length_active only.
+  std::vector<VibrationLimit> watch;
   int max_iterations = 40;
 };
 
@@ -100,6 +107,10 @@ struct ActiveSetSolution {
   double max_stationarity = 0.0;    ///< largest |grad tau_n + J^T mu|
   int iterations = 0;
   int jacobian_evaluations = 0;
+  /// The watch limit (index) that stopped the descent, or -1: then the point is a KKT point of
+  /// the rows; otherwise it is a point on them, not converged, where that limit reached its
+  /// level (multipliers the least-squares ones there).
+  int blocked = -1;
 };
 
 /// Minimum tau_n subject to every row of `problem` held as an equation. First a few
