@@ -608,10 +608,11 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
   // backtracking on |g| (far from the manifold a full step can overshoot); then the
   // multipliers by least squares of grad f + J^T mu = 0.
   Eigen::VectorXd mu;
+  // (The rows backtrack() accepts are those of the new point: evaluated once.)
   auto restore = [&](int steps) -> bool {
+    ar.eval(x, g, jac);
+    ++sol.jacobian_evaluations;
     for (int it = 0; it < steps; ++it) {
-      ar.eval(x, g, jac);
-      ++sol.jacobian_evaluations;
       if (!g.allFinite()) return false;
       if (g.lpNorm<Eigen::Infinity>() < 1e-10) break;
       const Eigen::VectorXd step = min_norm_solve(jac, -g);
@@ -619,9 +620,9 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
       const double lambda = ar.backtrack(x, step, g.norm(), gp, jp, sol.jacobian_evaluations);
       if (lambda == 0.0) break;  // no descent: leave the rest to KKT Newton
       x += lambda * step;
+      g = gp;
+      jac = jp;
     }
-    ar.eval(x, g, jac);
-    ++sol.jacobian_evaluations;
     mu = least_squares_multipliers(jac, grad_f);
     return g.allFinite() && mu.allFinite();
   };
