@@ -742,7 +742,7 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
   // Off the manifold (the restore stalled) or where the descent stopped short: Newton on the
   // KKT conditions from there, backtracked on the KKT residual, which needs no feasible
   // point (it also walks onto the rows).
-  if (!converged && sol.blocked < 0) {
+  if (!converged && sol.blocked < 0 && (!feasible || problem.newton_after_descent)) {
     x = restored;
     mu = restored_mu;
     g = restored_g;

@@ -168,6 +168,9 @@ std::optional<ActiveSetSolution> limited_active_from(const SquareProblem& family
     for (const std::size_t i : lim) p.at_level.push_back(limits[i]);
     p.partial_sums = sums;
     p.max_iterations = kIterations;
+    // Every subset is tried and the shortest kept: a failing one is not worth a second solver
+    // (with it the bench grid took 11 % more row evaluations, and no design changed).
+    p.newton_after_descent = false;
     auto sol = solve_active_set(p, frequency_hz, zeta, state);
     if (!sol) return std::nullopt;
     const auto& imps = sol->state.impulses;

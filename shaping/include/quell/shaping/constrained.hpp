@@ -92,6 +92,11 @@ struct ActiveSetProblem {
   /// the start are watched, and only by the descent (not by the restore onto the rows or the
   /// KKT Newton fallback). solve_min_length_active only.
   std::vector<VibrationLimit> watch;
+  /// When the descent on the manifold stops short of a KKT point (a degenerate minimum), run
+  /// KKT Newton from the restored start as well (it always runs when the restore cannot reach
+  /// the rows). false: answer "no solution" at once, for callers that try many row sets and
+  /// keep the best, where a second solver on a failing set costs more than it rescues.
+  bool newton_after_descent = true;
   int max_iterations = 40;
 };
 
