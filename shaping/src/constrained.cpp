@@ -5,6 +5,7 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include <Eigen/Dense>
 #include <nlopt.hpp>
@@ -521,26 +522,28 @@ struct ActiveRows {
   }
 };
 
-// The minimum-norm solution of J v = rhs for a full-row-rank J (k x m, k < m):
-// v = J^T (J J^T)^-1 rhs by Cholesky of the small k x k Gram matrix; by complete orthogonal
-// decomposition when that is not positive definite (J rank-deficient).
-Eigen::VectorXd min_norm_solve(const RowMatrix& j, const Eigen::VectorXd& rhs) {
+// y with (J J^T) y = rhs, by Cholesky of the small k x k Gram matrix of the rows J (k x m,
+// k < m); empty when that is not positive definite (J rank-deficient) or y is not finite.
+std::optional<Eigen::VectorXd> gram_solve(const RowMatrix& j, const Eigen::VectorXd& rhs) {
   const Eigen::LLT<Eigen::MatrixXd> llt(j * j.transpose());
-  if (llt.info() == Eigen::Success) {
-    Eigen::VectorXd v = j.transpose() * llt.solve(rhs);
-    if (v.allFinite()) return v;
-  }
+  if (llt.info() != Eigen::Success) return std::nullopt;
+  Eigen::VectorXd y = llt.solve(rhs);
+  if (!y.allFinite()) return std::nullopt;
+  return y;
+}
+
+// The minimum-norm solution of J v = rhs: v = J^T (J J^T)^-1 rhs, or by complete orthogonal
+// decomposition of J when the Gram matrix fails.
+Eigen::VectorXd min_norm_solve(const RowMatrix& j, const Eigen::VectorXd& rhs) {
+  if (const auto y = gram_solve(j, rhs)) return j.transpose() * *y;
   return j.completeOrthogonalDecomposition().solve(rhs);
 }
 
 // The least-squares multipliers of min tau_n on the rows: mu minimising |grad_f + J^T mu|,
-// i.e. (J J^T) mu = -J grad_f (same Gram matrix and fallback as min_norm_solve).
+// i.e. (J J^T) mu = -J grad_f, or by complete orthogonal decomposition of J^T when the Gram
+// matrix fails.
 Eigen::VectorXd least_squares_multipliers(const RowMatrix& j, const Eigen::VectorXd& grad_f) {
-  const Eigen::LLT<Eigen::MatrixXd> llt(j * j.transpose());
-  if (llt.info() == Eigen::Success) {
-    Eigen::VectorXd mu = llt.solve(-(j * grad_f));
-    if (mu.allFinite()) return mu;
-  }
+  if (auto mu = gram_solve(j, -(j * grad_f))) return std::move(*mu);
   return j.transpose().completeOrthogonalDecomposition().solve(-grad_f);
 }
 
@@ -716,7 +719,8 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
     const Eigen::VectorXd dz =
         -(es.eigenvectors() * (es.eigenvectors().transpose() * gr).cwiseQuotient(lam));
     Eigen::VectorXd d = z * dz;
-    // The last restore's remainder (|g| <= 1e-13 or a stalled start) is corrected with it.
+    // The remainder left on the rows (|g| <= 1e-10 after the first restore, <= 1e-13 after
+    // a step's) is corrected with it.
     d += min_norm_solve(jac, -g);
     if (!d.allFinite()) break;
     if (d.norm() > radius) d *= radius / d.norm();
@@ -740,8 +744,8 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
     check_watch();
   }
   // Off the manifold (the restore stalled) or where the descent stopped short: Newton on the
-  // KKT conditions from there, backtracked on the KKT residual, which needs no feasible
-  // point (it also walks onto the rows).
+  // KKT conditions from the restored start, backtracked on the KKT residual, which needs no
+  // feasible point (it also walks onto the rows).
   if (!converged && sol.blocked < 0 && (!feasible || problem.newton_after_descent)) {
     x = restored;
     mu = restored_mu;
