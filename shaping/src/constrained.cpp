@@ -37,8 +37,11 @@ void limit_rows(const SquareProblem& vectors, const std::vector<VibrationLimit>&
                 double zeta, const double* z, double* out, double* grad) {
   const auto rows = static_cast<Eigen::Index>(equation_count(vectors));
   const auto cols = static_cast<Eigen::Index>(2 * vectors.impulses - 1);
-  Eigen::VectorXd values(rows);
-  RowMatrix jac(grad != nullptr ? rows : 0, grad != nullptr ? cols : 0);
+  // Kept per thread (resized only when the shape changes): this runs at every row evaluation.
+  thread_local Eigen::VectorXd values;
+  thread_local RowMatrix jac;
+  values.resize(rows);
+  jac.resize(grad != nullptr ? rows : 0, grad != nullptr ? cols : 0);
   evaluate_equations(vectors, zeta, z, values.data(), grad != nullptr ? jac.data() : nullptr);
   const auto k = static_cast<Eigen::Index>(limits.size());
   for (Eigen::Index j = 0; j < k; ++j) {

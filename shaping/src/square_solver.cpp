@@ -4,6 +4,7 @@
 #include <cmath>
 #include <complex>
 #include <string>
+#include <vector>
 
 #include <Eigen/Dense>
 
@@ -13,6 +14,20 @@
 namespace quell::shaping {
 
 namespace {
+
+// The packed unknowns, as a vector or a view of the caller's array (no copy).
+using Unknowns = Eigen::Ref<const Eigen::VectorXd>;
+
+// Work vectors of jacobian() and weighted_hessian(), kept per thread: they run at every row
+// evaluation of every solver, and allocating them each time was a tenth of an active-set
+// solve. Neither calls itself or the other.
+struct Scratch {
+  std::vector<std::complex<double>> lam, ex, dv, dvp, d0, d1;
+};
+Scratch& scratch() {
+  thread_local Scratch s;
+  return s;
+}
 
 struct Layout {
   const SquareProblem* p = nullptr;
@@ -38,10 +53,10 @@ struct Layout {
            : p->rigid_body == RigidBody::kConstantVelocity ? 1
                                                            : 0;
   }
-  double amp(const Eigen::VectorXd& z, std::size_t i) const {
+  double amp(const Unknowns& z, std::size_t i) const {
     return free_amps ? z(static_cast<Eigen::Index>(i)) : p->fixed_amplitudes[i];
   }
-  double tau(const Eigen::VectorXd& z, std::size_t i) const {
+  double tau(const Unknowns& z, std::size_t i) const {
     return i == 0 ? 0.0 : z(static_cast<Eigen::Index>(time_offset() + i - 1));
   }
 };
@@ -51,7 +66,7 @@ struct Sums {
 };
 
 // C + iS at ratio r, and its derivative by r.
-Sums sums(const Eigen::VectorXd& z, const Layout& L, double r, double zeta) {
+Sums sums(const Unknowns& z, const Layout& L, double r, double zeta) {
   const double q = std::sqrt(1.0 - zeta * zeta);
   const double tau_n = L.tau(z, L.n - 1);
   Sums out;
@@ -69,8 +84,7 @@ Sums sums(const Eigen::VectorXd& z, const Layout& L, double r, double zeta) {
 
 // sum A_i tau_i^k exp(-zeta r (tau_n - tau_i)) exp(i r q tau_i): the k-th frequency
 // derivative of the vibration vector at ratio r, up to a non-zero factor.
-std::pair<double, double> moment(const Eigen::VectorXd& z, const Layout& L, int k, double zeta,
-                                 double r) {
+std::pair<double, double> moment(const Unknowns& z, const Layout& L, int k, double zeta, double r) {
   const double q = std::sqrt(1.0 - zeta * zeta);
   const double tau_n = L.tau(z, L.n - 1);
   double c = 0, s = 0;
@@ -84,7 +98,7 @@ std::pair<double, double> moment(const Eigen::VectorXd& z, const Layout& L, int 
   return {c, s};
 }
 
-Eigen::VectorXd residuals(const Eigen::VectorXd& z, const Layout& L, double zeta) {
+Eigen::VectorXd residuals(const Unknowns& z, const Layout& L, double zeta) {
   const SquareProblem& p = *L.p;
   Eigen::VectorXd f(static_cast<Eigen::Index>(L.equations()));
   Eigen::Index k = 0;
@@ -156,15 +170,14 @@ std::pair<double, double> rigid_scales(const SquareProblem& p) {
 // the second derivative by r, sum A_i lambda_i^2 exp(lambda_i r), for the hump slopes.
 // With `values` not null, also residuals() at z from the same exponentials (one pass instead
 // of two; residuals() alone stays the line searches' cheaper evaluation and the cross-check).
-Eigen::MatrixXd jacobian(const Eigen::VectorXd& z, const Layout& L, double zeta,
-                         Eigen::VectorXd* values = nullptr) {
+// Into `jac` (equations x unknowns, zero on entry; column- or row-major) and values[0..e).
+template <class Out>
+void fill_jacobian(const Unknowns& z, const Layout& L, double zeta, Out& jac, double* values) {
   using Cx = std::complex<double>;
   const SquareProblem& p = *L.p;
   const auto m = static_cast<Eigen::Index>(L.unknowns());
-  Eigen::MatrixXd jac = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(L.equations()), m);
-  if (values != nullptr) values->resize(static_cast<Eigen::Index>(L.equations()));
   auto put_value = [&](Eigen::Index row, double v) {
-    if (values != nullptr) (*values)(row) = v;
+    if (values != nullptr) values[row] = v;
   };
   const std::size_t n = L.n;
   const double tau_n = L.tau(z, n - 1);
@@ -173,8 +186,14 @@ Eigen::MatrixXd jacobian(const Eigen::VectorXd& z, const Layout& L, double zeta,
     return static_cast<Eigen::Index>(L.time_offset() + i - 1);
   };
   const Eigen::Index last_col = tau_col(n - 1);
-  std::vector<Cx> lam(n), ex(n);
-  Eigen::VectorXcd dv(m), dvp(m);
+  Scratch& work = scratch();
+  work.lam.resize(n);
+  work.ex.resize(n);
+  work.dv.resize(static_cast<std::size_t>(m));
+  work.dvp.resize(static_cast<std::size_t>(m));
+  Cx* const lam = work.lam.data();
+  Cx* const ex = work.ex.data();
+  Eigen::Map<Eigen::VectorXcd> dv(work.dv.data(), m), dvp(work.dvp.data(), m);
   Eigen::Index k = 0;
 
   auto terms = [&](double r, double mode_zeta) {
@@ -186,7 +205,7 @@ Eigen::MatrixXd jacobian(const Eigen::VectorXd& z, const Layout& L, double zeta,
     }
     return Cx(mode_zeta, q);  // d lambda_i / d tau_i
   };
-  auto put_pair = [&](const Eigen::VectorXcd& d, Cx value) {
+  auto put_pair = [&](const Eigen::Map<Eigen::VectorXcd>& d, Cx value) {
     put_value(k, value.real());
     put_value(k + 1, value.imag());
     jac.row(k++) = d.real().transpose();
@@ -308,6 +327,14 @@ Eigen::MatrixXd jacobian(const Eigen::VectorXd& z, const Layout& L, double zeta,
     }
     k += rest ? 2 : 1;
   }
+}
+
+Eigen::MatrixXd jacobian(const Unknowns& z, const Layout& L, double zeta,
+                         Eigen::VectorXd* values = nullptr) {
+  const auto e = static_cast<Eigen::Index>(L.equations());
+  Eigen::MatrixXd jac = Eigen::MatrixXd::Zero(e, static_cast<Eigen::Index>(L.unknowns()));
+  if (values != nullptr) values->resize(e);
+  fill_jacobian(z, L, zeta, jac, values != nullptr ? values->data() : nullptr);
   return jac;
 }
 
@@ -325,19 +352,22 @@ Eigen::MatrixXd jacobian(const Eigen::VectorXd& z, const Layout& L, double zeta,
 // (|F_0|^2 - V^2, Re(conj F_0 F_1)) with weights (w_1, w_2) adds the outer products
 // 2 w_1 Re(conj dF_0 dF_0^T) + w_2 Re(conj dF_0 dF_1^T + conj dF_1 dF_0^T) and
 // Re((2 w_1 conj F_0 + w_2 conj F_1) H F_0 + w_2 conj F_0 H F_1).
-void weighted_hessian(const Eigen::VectorXd& z, const Layout& L, double zeta, const double* w,
-                      Eigen::MatrixXd& h) {
+void weighted_hessian(const Unknowns& z, const Layout& L, double zeta, const double* w,
+                      Eigen::Ref<Eigen::MatrixXd> h) {
   using Cx = std::complex<double>;
   const SquareProblem& p = *L.p;
   const auto m = static_cast<Eigen::Index>(L.unknowns());
-  h.setZero(m, m);
+  h.setZero();
   const std::size_t n = L.n;
   const double tau_n = L.tau(z, n - 1);
   const auto tau_col = [&](std::size_t i) {
     return static_cast<Eigen::Index>(L.time_offset() + i - 1);
   };
   const Eigen::Index last_col = tau_col(n - 1);
-  Eigen::VectorXcd d0(m), d1(m);
+  Scratch& work = scratch();
+  work.d0.resize(static_cast<std::size_t>(m));
+  work.d1.resize(static_cast<std::size_t>(m));
+  Eigen::Map<Eigen::VectorXcd> d0(work.d0.data(), m), d1(work.d1.data(), m);
   Eigen::Index k = 0;
   // A sparse coefficient vector: at most two unknowns move a local variable.
   struct Coef {
@@ -482,7 +512,7 @@ Eigen::VectorXd pack(const Layout& L, const SquareState& s, double w_m) {
   return z;
 }
 
-SquareState unpack(const Layout& L, const Eigen::VectorXd& z, double w_m) {
+SquareState unpack(const Layout& L, const Unknowns& z, double w_m) {
   SquareState s;
   for (std::size_t i = 0; i < L.n; ++i) s.impulses.push_back({L.tau(z, i) / w_m, L.amp(z, i)});
   for (std::size_t j = 0; j < L.p->free_zeros; ++j)
@@ -658,10 +688,9 @@ void evaluate_equations(const SquareProblem& problem, double zeta, const double*
     if (values != nullptr) Eigen::Map<Eigen::VectorXd>(values, e) = residuals(z, L, zeta);
     return;
   }
-  Eigen::VectorXd f;
-  Eigen::Map<RowMajor>(jacobian_row_major, e, m) =
-      jacobian(z, L, zeta, values != nullptr ? &f : nullptr);
-  if (values != nullptr) Eigen::Map<Eigen::VectorXd>(values, e) = f;
+  Eigen::Map<RowMajor> jac(jacobian_row_major, e, m);
+  jac.setZero();
+  fill_jacobian(z, L, zeta, jac, values);
 }
 
 bool has_analytic_hessian(const SquareProblem& problem) {
@@ -679,9 +708,8 @@ void evaluate_weighted_hessian(const SquareProblem& problem, double zeta, const 
   const Layout L = layout_of(problem);
   const auto m = static_cast<Eigen::Index>(L.unknowns());
   const Eigen::Map<const Eigen::VectorXd> z(unknowns, m);
-  Eigen::MatrixXd h;
-  weighted_hessian(z, L, zeta, weights, h);
-  Eigen::Map<Eigen::MatrixXd>(hessian, m, m) = h;  // symmetric: row- and column-major agree
+  // Symmetric: row- and column-major agree.
+  weighted_hessian(z, L, zeta, weights, Eigen::Map<Eigen::MatrixXd>(hessian, m, m));
 }
 
 Expected<SquareSolution> continue_in_zeta(const SquareProblem& problem, double frequency_hz,
