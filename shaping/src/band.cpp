@@ -367,6 +367,12 @@ std::optional<BandShaper> si_active_from(std::size_t n, double f_m, double zeta,
     // and that edge joins the set (from that point).
     if (!low_edge) p.watch.push_back({lo, zeta, vtol});
     if (!high_edge) p.watch.push_back({hi, zeta, vtol});
+    // A first set of both edges and one hump is often one edge too many (the hump guessed
+    // from the start holds that side): the restore then stalls off the rows, and KKT Newton
+    // from there spent 300-2000 evaluations before failing. The next set is tried instead.
+    // (Also skipping KKT Newton after a stalled descent here lost 2 of the 300 off-grid
+    // designs to SLSQP.)
+    p.newton_off_rows = !(round == 0 && low_edge && high_edge && humps.size() == 1);
     if (equation_count(p.equalities) + p.at_level.size() >= unknown_count(p.equalities))
       return std::nullopt;
     state.zero_ratios.clear();

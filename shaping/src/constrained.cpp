@@ -528,7 +528,12 @@ struct ActiveRows {
 // y with (J J^T) y = rhs, by Cholesky of the small k x k Gram matrix of the rows J (k x m,
 // k < m); empty when that is not positive definite (J rank-deficient) or y is not finite.
 std::optional<Eigen::VectorXd> gram_solve(const RowMatrix& j, const Eigen::VectorXd& rhs) {
-  const Eigen::LLT<Eigen::MatrixXd> llt(j * j.transpose());
+  // Kept per thread (reallocated only when the row count changes): this runs several times
+  // per step of the active-set solver.
+  thread_local Eigen::MatrixXd gram;
+  thread_local Eigen::LLT<Eigen::MatrixXd> llt;
+  gram.noalias() = j * j.transpose();
+  llt.compute(gram);
   if (llt.info() != Eigen::Success) return std::nullopt;
   Eigen::VectorXd y = llt.solve(rhs);
   if (!y.allFinite()) return std::nullopt;
@@ -703,17 +708,20 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
     for (Eigen::Index j = 0; j < now.size() && sol.blocked < 0; ++j)
       if (watched(j) && now(j) > 0.0) sol.blocked = static_cast<int>(j);
   };
+  // The step's factorisations, their work space kept from step to step.
+  Eigen::HouseholderQR<Eigen::MatrixXd> qr(m, k);
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(m - k);
   for (int it = 0; it < problem.max_iterations && feasible && sol.blocked < 0; ++it) {
     if (g.lpNorm<Eigen::Infinity>() <= 1e-13 && stat.lpNorm<Eigen::Infinity>() <= 1e-11) {
       converged = true;
       break;
     }
-    const Eigen::HouseholderQR<Eigen::MatrixXd> qr(jac.transpose());
+    qr.compute(jac.transpose());
     const Eigen::MatrixXd z =
         (qr.householderQ() * Eigen::MatrixXd::Identity(m, m)).rightCols(m - k);
     lagrangian_hessian();
     const Eigen::MatrixXd hr = z.transpose() * hs * z;
-    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(hr);
+    es.compute(hr);
     if (es.info() != Eigen::Success) break;
     Eigen::VectorXd lam = es.eigenvalues().cwiseAbs();
     const double floor = std::max(1e-8 * lam.maxCoeff(), 1e-12);
@@ -749,7 +757,8 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
   // Off the manifold (the restore stalled) or where the descent stopped short: Newton on the
   // KKT conditions from the restored start, backtracked on the KKT residual, which needs no
   // feasible point (it also walks onto the rows).
-  if (!converged && sol.blocked < 0 && (!feasible || problem.newton_after_descent)) {
+  if (!converged && sol.blocked < 0 &&
+      (feasible ? problem.newton_after_descent : problem.newton_off_rows)) {
     x = restored;
     mu = restored_mu;
     g = restored_g;
@@ -815,6 +824,10 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
   }
   sol.max_equation_error = g.lpNorm<Eigen::Infinity>();
   sol.max_stationarity = stat.lpNorm<Eigen::Infinity>();
+  if (!feasible && !problem.newton_off_rows)
+    return no_solution("the restore onto the rows stalled at constraint error " +
+                       format_number(sol.max_equation_error) +
+                       " (newton_off_rows = false: no KKT Newton from there)");
   if (!converged && sol.blocked < 0 &&
       !(sol.max_equation_error <= 1e-12 && sol.max_stationarity <= 1e-9))
     return no_solution("KKT Newton did not converge (constraint error " +

@@ -15,6 +15,7 @@
 #include "quell/core/units.hpp"
 #include "quell/shaping/analysis.hpp"
 #include "quell/shaping/band.hpp"
+#include "quell/shaping/closed_form.hpp"
 #include "quell/shaping/constrained.hpp"
 #include "quell/shaping/design.hpp"
 
@@ -175,6 +176,46 @@ TEST(ActiveSet, WatchedLimitBlocksTheDescent) {
   const auto late = qs::solve_min_length_active(p, 1.0, 0.0, start);
   ASSERT_TRUE(late.has_value()) << late.error().reason;
   EXPECT_EQ(late->blocked, -1);
+}
+
+TEST(ActiveSet, OffRowsStartAnswersAtOnceWhenAsked) {
+  // The SI fast path's first row set at I = 0.2, zeta = 0, V = 0.03: the 1-hump EI stretched
+  // so that its band starts at 0.9 (both edges within 10 % of V), its hump (near 1.065) and
+  // both edges held. The restore cannot bring that start onto those rows; with
+  // newton_off_rows = false the solver says so at once instead of running KKT Newton, and the
+  // next set (the low edge alone, the high one watched) converges from the same start to the
+  // SI shaper solve_si returns.
+  const double vtol = 0.03, lo = 0.9, hi = 1.1;
+  const qs::ImpulseSequence ei = qs::ei_undamped(1.0, vtol);
+  const auto band = qs::insensitivity(ei, 1.0, 0.0, vtol);
+  ASSERT_TRUE(band.has_value());
+  const double s = band->low / lo;
+  ASSERT_GE(band->high / s, hi);
+  qs::SquareState start;
+  for (const qs::Impulse& i : ei.impulses()) start.impulses.push_back({i.time_s * s, i.amplitude});
+  ASSERT_GE(qs::residual_vibration(qs::ImpulseSequence(start.impulses), hi, 0.0), 0.9 * vtol);
+  start.hump_ratios = {1.065};
+  qs::ActiveSetProblem p;
+  p.equalities.impulses = 3;
+  p.equalities.at_model = qs::ModelCondition::kNone;
+  p.equalities.vtol = vtol;
+  p.equalities.free_humps = 1;
+  p.at_level = {{lo, 0.0, vtol}, {hi, 0.0, vtol}};
+  p.newton_off_rows = false;
+  const auto stalled = qs::solve_min_length_active(p, 1.0, 0.0, start);
+  ASSERT_FALSE(stalled.has_value());
+  EXPECT_THAT(stalled.error().reason, ::testing::HasSubstr("newton_off_rows = false"));
+  p.at_level = {{lo, 0.0, vtol}};
+  p.watch = {{hi, 0.0, vtol}};
+  const auto low = qs::solve_min_length_active(p, 1.0, 0.0, start);
+  ASSERT_TRUE(low.has_value()) << low.error().reason;
+  EXPECT_EQ(low->blocked, -1);
+  EXPECT_LE(low->jacobian_evaluations, 10);
+  const auto si = qs::solve_si(1.0, 0.0, vtol, 0.2);
+  ASSERT_TRUE(si.has_value()) << si.error().reason;
+  EXPECT_TRUE(si->active_set);
+  EXPECT_NEAR(qs::ImpulseSequence(low->state.impulses).duration_s(), si->sequence.duration_s(),
+              1e-12);
 }
 
 TEST(SiFast, AgreesWithSlsqpOnSeededRequests) {

@@ -97,6 +97,10 @@ struct ActiveSetProblem {
   /// the rows). false: answer "no solution" at once, for callers that try many row sets and
   /// keep the best, where a second solver on a failing set costs more than it rescues.
   bool newton_after_descent = true;
+  /// When the restore cannot bring the start onto the rows (they are nearly dependent there,
+  /// or far), run KKT Newton from where it stalled. false: answer "no solution" at once, for
+  /// callers with another row set or start to try next.
+  bool newton_off_rows = true;
   int max_iterations = 40;
 };
 
