@@ -674,9 +674,12 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
     hs = (0.5 * (hs + hs.transpose())).eval();
   };
   // Minimum-norm Newton from xt onto the rows (gt, jt its rows on return): true when
-  // |g| <= 1e-13 within 8 steps; false as soon as a step fails to cut |g| fourfold (Newton
-  // that close to the manifold converges quadratically; a slower one means the trial point is
-  // too far out, and a shorter step is cheaper than more restore steps).
+  // |g| <= 1e-13 within 8 steps; false as soon as a step fails to halve |g| (Newton that close
+  // to the manifold converges quadratically; a slower one means the trial point is too far
+  // out, and a shorter step is cheaper than more restore steps). Fourfold, as first chosen,
+  // refused trial points the restore would have reached (the tangent steps of curved rows
+  // shrank to a few hundredths): the bench SI grid's median design took 8 % more
+  // instructions; 0.7 took 2 % more than 0.5.
   auto onto = [&](Eigen::VectorXd& xt, Eigen::VectorXd& gt, RowMatrix& jt) {
     double previous = std::numeric_limits<double>::infinity();
     for (int s = 0;; ++s) {
@@ -685,7 +688,7 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
       if (!gt.allFinite()) return false;
       const double norm = gt.lpNorm<Eigen::Infinity>();
       if (norm <= 1e-13) return true;
-      if (s >= 8 || norm > 0.25 * previous) return false;
+      if (s >= 8 || norm > 0.5 * previous) return false;
       previous = norm;
       const Eigen::VectorXd step = min_norm_solve(jt, -gt);
       if (!step.allFinite()) return false;
