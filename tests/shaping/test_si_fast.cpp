@@ -246,9 +246,10 @@ TEST(SiFast, AgreesWithSlsqpOnSeededRequests) {
 }
 
 TEST(SiFast, TakenOnTheBenchGrid) {
-  // bench/bench_design.cpp's BM_Design_Si grid. The fast path answers 25 of the 30 (17 before
-  // the narrow-band start and the other edge sets, 19 before the descent on the manifold; the
-  // rest go to SLSQP, see docs/shapers.md); fewer means a silent fallback.
+  // bench/bench_design.cpp's BM_Design_Si grid. The fast path answers 26 of the 30 (17 before
+  // the narrow-band start and the other edge sets, 19 before the descent on the manifold, 25
+  // before the restore's halving rule; the rest go to SLSQP, see docs/shapers.md); fewer means
+  // a silent fallback.
   // Each answer is cross-checked against SLSQP.
   int fast = 0, cases = 0;
   std::string which;
@@ -268,7 +269,7 @@ TEST(SiFast, TakenOnTheBenchGrid) {
         ASSERT_TRUE(b.has_value()) << where;
         EXPECT_NEAR(a->objective, b->objective, 1e-6 * b->objective) << where;
       }
-  EXPECT_GE(fast, 25) << "fast path on " << fast << " of " << cases << ":" << which;
+  EXPECT_GE(fast, 26) << "fast path on " << fast << " of " << cases << ":" << which;
 }
 
 TEST(SiFast, HumpRowsStayInsideTheBand) {
