@@ -367,6 +367,16 @@ std::optional<BandShaper> si_active_from(std::size_t n, double f_m, double zeta,
     // and that edge joins the set (from that point).
     if (!low_edge) p.watch.push_back({lo, zeta, vtol});
     if (!high_edge) p.watch.push_back({hi, zeta, vtol});
+    // And the band's quarter points away from the held humps: a descent that lifts the curve
+    // above vtol there is on a set without a hump it needs, which joins at that ratio. (Seven
+    // points instead of three: 2 more of the 330 scan designs on the fast path, the bench
+    // grid's median design 3 % dearer.)
+    for (int j = 1; j < 4; ++j) {
+      const double r = lo + (hi - lo) * j / 4.0;
+      if (std::none_of(humps.begin(), humps.end(),
+                       [&](double h) { return std::abs(h - r) < (hi - lo) / 8.0; }))
+        p.watch.push_back({r, zeta, vtol});
+    }
     // A first set of both edges and one hump is often one edge too many (the hump guessed
     // from the start holds that side): the restore then stalls off the rows, and KKT Newton
     // from there spent 300-2000 evaluations before failing. The next set is tried instead.
@@ -382,7 +392,14 @@ std::optional<BandShaper> si_active_from(std::size_t n, double f_m, double zeta,
     state = sol->state;
     humps = state.hump_ratios;
     if (sol->blocked >= 0) {
-      (p.watch[static_cast<std::size_t>(sol->blocked)].ratio == lo ? low_edge : high_edge) = true;
+      const double r = p.watch[static_cast<std::size_t>(sol->blocked)].ratio;
+      if (r == lo) {
+        low_edge = true;
+      } else if (r == hi) {
+        high_edge = true;
+      } else {
+        humps.push_back(r);
+      }
       continue;
     }
     // A hump row stands for an interior maximum: one the solver moved out of the band holds

@@ -218,6 +218,25 @@ TEST(ActiveSet, OffRowsStartAnswersAtOnceWhenAsked) {
               1e-12);
 }
 
+TEST(SiFast, InteriorWatchJoinsTheMissingHump) {
+  // Off-grid designs whose first sets lack a hump: the descent lifted the curve above vtol
+  // inside the band, ran on, and the fast path ended in SLSQP. The band's quarter points are
+  // now watched too; where the curve rises above vtol the hump joins, and the fast path gives
+  // SLSQP's length.
+  for (const auto& [I, z, v] :
+       {std::tuple{0.49, 0.07, 0.02}, std::tuple{0.70, 0.12, 0.05}, std::tuple{0.70, 0.12, 0.02}}) {
+    const std::string where =
+        "I " + std::to_string(I) + " zeta " + std::to_string(z) + " vtol " + std::to_string(v);
+    const auto a = qs::solve_si(1.0, z, v, I);
+    const auto b = qs::solve_si(1.0, z, v, I, qs::BandSolver::kSlsqp);
+    ASSERT_TRUE(a.has_value()) << where << ": " << a.error().reason;
+    ASSERT_TRUE(b.has_value()) << where << ": " << b.error().reason;
+    EXPECT_TRUE(a->active_set) << where;
+    expect_valid_si(*a, 1.0, z, v, I, where);
+    EXPECT_NEAR(a->objective, b->objective, 1e-9 * b->objective) << where;
+  }
+}
+
 TEST(SiFast, AgreesWithSlsqpOnSeededRequests) {
   const unsigned seed = 20261214;
   std::mt19937 rng(seed);
