@@ -619,20 +619,29 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
   // backtracking on |g| (far from the manifold a full step can overshoot); then the
   // multipliers by least squares of grad f + J^T mu = 0.
   Eigen::VectorXd mu;
-  // (The rows backtrack() accepts are those of the new point: evaluated once.)
+  // (The rows backtrack() accepts are those of the new point: evaluated once.) Without KKT
+  // Newton to follow (newton_off_rows = false) the restore also gives up once it crawls: two
+  // steps in a row cut to 1/8 or less that lower |g| by under 10 %. Such a restore reached
+  // the rows in none of the bench grid's or the 330-design scan's cases where it mattered,
+  // after up to 110 row evaluations; one crawling step alone can precede a fast approach (an
+  // off-grid design lost to SLSQP when one was enough).
   auto restore = [&](int steps) -> bool {
     ar.eval(x, g, jac);
     ++sol.jacobian_evaluations;
+    int crawling = 0;
     for (int it = 0; it < steps; ++it) {
       if (!g.allFinite()) return false;
       if (g.lpNorm<Eigen::Infinity>() < 1e-10) break;
       const Eigen::VectorXd step = min_norm_solve(jac, -g);
       if (!step.allFinite()) return false;
-      const double lambda = ar.backtrack(x, step, g.norm(), gp, jp, sol.jacobian_evaluations);
+      const double norm0 = g.norm();
+      const double lambda = ar.backtrack(x, step, norm0, gp, jp, sol.jacobian_evaluations);
       if (lambda == 0.0) break;  // no descent: leave the rest to KKT Newton
       x += lambda * step;
       g = gp;
       jac = jp;
+      crawling = lambda <= 0.125 && g.norm() > 0.9 * norm0 ? crawling + 1 : 0;
+      if (!problem.newton_off_rows && crawling >= 2) break;
     }
     mu = least_squares_multipliers(jac, grad_f);
     return g.allFinite() && mu.allFinite();

@@ -218,23 +218,43 @@ TEST(ActiveSet, OffRowsStartAnswersAtOnceWhenAsked) {
               1e-12);
 }
 
+namespace {
+
+// The SI at 1 Hz for (I, zeta, vtol): answered by the fast path, valid, at SLSQP's length
+// (1e-9) with SLSQP's impulse count.
+void expect_fast_at_slsqp_length(double I, double z, double v) {
+  const std::string where =
+      "I " + std::to_string(I) + " zeta " + std::to_string(z) + " vtol " + std::to_string(v);
+  const auto a = qs::solve_si(1.0, z, v, I);
+  const auto b = qs::solve_si(1.0, z, v, I, qs::BandSolver::kSlsqp);
+  ASSERT_TRUE(a.has_value()) << where << ": " << a.error().reason;
+  ASSERT_TRUE(b.has_value()) << where << ": " << b.error().reason;
+  EXPECT_TRUE(a->active_set) << where;
+  expect_valid_si(*a, 1.0, z, v, I, where);
+  EXPECT_NEAR(a->objective, b->objective, 1e-9 * b->objective) << where;
+  EXPECT_EQ(a->sequence.impulses().size(), b->sequence.impulses().size()) << where;
+}
+
+}  // namespace
+
 TEST(SiFast, InteriorWatchJoinsTheMissingHump) {
   // Off-grid designs whose first sets lack a hump: the descent lifted the curve above vtol
   // inside the band, ran on, and the fast path ended in SLSQP. The band's quarter points are
   // now watched too; where the curve rises above vtol the hump joins, and the fast path gives
   // SLSQP's length.
   for (const auto& [I, z, v] :
-       {std::tuple{0.49, 0.07, 0.02}, std::tuple{0.70, 0.12, 0.05}, std::tuple{0.70, 0.12, 0.02}}) {
-    const std::string where =
-        "I " + std::to_string(I) + " zeta " + std::to_string(z) + " vtol " + std::to_string(v);
-    const auto a = qs::solve_si(1.0, z, v, I);
-    const auto b = qs::solve_si(1.0, z, v, I, qs::BandSolver::kSlsqp);
-    ASSERT_TRUE(a.has_value()) << where << ": " << a.error().reason;
-    ASSERT_TRUE(b.has_value()) << where << ": " << b.error().reason;
-    EXPECT_TRUE(a->active_set) << where;
-    expect_valid_si(*a, 1.0, z, v, I, where);
-    EXPECT_NEAR(a->objective, b->objective, 1e-9 * b->objective) << where;
-  }
+       {std::tuple{0.49, 0.07, 0.02}, std::tuple{0.70, 0.12, 0.05}, std::tuple{0.70, 0.12, 0.02}})
+    expect_fast_at_slsqp_length(I, z, v);
+}
+
+TEST(SiFast, JoinedHumpSendsTheNearerEdgeAway) {
+  // Damped bands whose optimum holds a hump and one edge at vtol, the other edge below it: the
+  // first set (both edges) leaves a hump above vtol, the hump joins, and no n-impulse shaper
+  // holds all three. The edge nearer the hump now leaves, and the fast path gives SLSQP's
+  // length (these went to SLSQP before).
+  for (const auto& [I, z, v] : {std::tuple{0.35, 0.12, 0.04}, std::tuple{0.28, 0.12, 0.05},
+                                std::tuple{0.35, 0.20, 0.05}, std::tuple{0.5, 0.0, 0.03}})
+    expect_fast_at_slsqp_length(I, z, v);
 }
 
 TEST(SiFast, AgreesWithSlsqpOnSeededRequests) {
@@ -265,10 +285,10 @@ TEST(SiFast, AgreesWithSlsqpOnSeededRequests) {
 }
 
 TEST(SiFast, TakenOnTheBenchGrid) {
-  // bench/bench_design.cpp's BM_Design_Si grid. The fast path answers 26 of the 30 (17 before
+  // bench/bench_design.cpp's BM_Design_Si grid. The fast path answers 29 of the 30 (17 before
   // the narrow-band start and the other edge sets, 19 before the descent on the manifold, 25
-  // before the restore's halving rule; the rest go to SLSQP, see docs/shapers.md); fewer means
-  // a silent fallback.
+  // before the restore's halving rule, 26 before a joined hump could send the nearer edge
+  // away; the rest go to SLSQP, see docs/shapers.md); fewer means a silent fallback.
   // Each answer is cross-checked against SLSQP.
   int fast = 0, cases = 0;
   std::string which;
@@ -288,7 +308,7 @@ TEST(SiFast, TakenOnTheBenchGrid) {
         ASSERT_TRUE(b.has_value()) << where;
         EXPECT_NEAR(a->objective, b->objective, 1e-6 * b->objective) << where;
       }
-  EXPECT_GE(fast, 26) << "fast path on " << fast << " of " << cases << ":" << which;
+  EXPECT_GE(fast, 29) << "fast path on " << fast << " of " << cases << ":" << which;
 }
 
 TEST(SiFast, HumpRowsStayInsideTheBand) {
@@ -318,8 +338,8 @@ TEST(SiFast, DesignReportsTheSolver) {
   EXPECT_EQ(s->method, qs::Method::kSolved);
   EXPECT_EQ(s->solver, "active-set");
   spec.mode = {1.0, 0.1};
-  spec.insensitivity = 0.2;
-  spec.vtol = 0.03;  // one it does not (three impulses, damped: no start settles)
+  spec.insensitivity = 0.8;
+  spec.vtol = 0.05;  // the one it does not (four impulses, damped: no start settles)
   const auto t = qs::design(qs::Family::kSi, spec);
   ASSERT_TRUE(t.has_value()) << t.error().reason;
   EXPECT_EQ(t->solver, "slsqp");
