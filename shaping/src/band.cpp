@@ -317,6 +317,39 @@ bool no_impulse_helps(const ImpulseSequence& seq, const ActiveSetSolution& sol,
   return true;
 }
 
+// The state without the impulse an active-set solve drove to vanish: one of |amplitude| <=
+// 1e-6 (dropped), or one within 1e-9 of the length of its neighbour (the two merged at their
+// amplitude-weighted time); times shifted so the first is 0. Empty when there is none, or
+// when what is left is not positive.
+std::optional<SquareState> without_vanishing(const SquareState& st) {
+  std::vector<Impulse> im = st.impulses;
+  const double span = im.back().time_s;
+  bool changed = false;
+  for (std::size_t i = 0; i < im.size() && !changed; ++i)
+    if (std::abs(im[i].amplitude) <= 1e-6) {
+      im.erase(im.begin() + static_cast<std::ptrdiff_t>(i));
+      changed = true;
+    }
+  for (std::size_t i = 1; i < im.size() && !changed; ++i)
+    if (im[i].time_s - im[i - 1].time_s <= 1e-9 * span) {
+      const double a = im[i - 1].amplitude + im[i].amplitude;
+      im[i - 1].time_s =
+          (im[i - 1].amplitude * im[i - 1].time_s + im[i].amplitude * im[i].time_s) / a;
+      im[i - 1].amplitude = a;
+      im.erase(im.begin() + static_cast<std::ptrdiff_t>(i));
+      changed = true;
+    }
+  if (!changed || im.size() < 2) return std::nullopt;
+  const double t0 = im.front().time_s;
+  for (Impulse& i : im) {
+    if (!(i.amplitude > 0.0)) return std::nullopt;
+    i.time_s -= t0;
+  }
+  SquareState out = st;
+  out.impulses = std::move(im);
+  return out;
+}
+
 // The SI fast path for n impulses: KKT Newton (solve_min_length_active) on a guessed active
 // set -- unity gain, V = vtol at both band edges, each interior hump at vtol with zero slope
 // (report Eqs. 33-34, the hump ratios free) -- from the stretched widest shaper, whose interior
@@ -355,6 +388,7 @@ std::optional<BandShaper> si_active_from(std::size_t n, double f_m, double zeta,
     for (double& r : key) r = std::round(r * 1e3);
     key.push_back(low_edge ? 1.0 : 0.0);
     key.push_back(high_edge ? 1.0 : 0.0);
+    key.push_back(static_cast<double>(n));
     if (std::find(seen.begin(), seen.end(), key) != seen.end()) return std::nullopt;
     seen.push_back(key);
     ActiveSetProblem p;
@@ -384,11 +418,28 @@ std::optional<BandShaper> si_active_from(std::size_t n, double f_m, double zeta,
     // (Also skipping KKT Newton after a stalled descent here lost 2 of the 300 off-grid
     // designs to SLSQP.)
     p.newton_off_rows = !(round == 0 && low_edge && high_edge && humps.size() == 1);
-    if (equation_count(p.equalities) + p.at_level.size() >= unknown_count(p.equalities))
+    // As many rows as unknowns is a vertex (solve_active_set: Newton on the rows); the
+    // (n - 1)-impulse sets below reach it (two impulses, both edges).
+    if (equation_count(p.equalities) + p.at_level.size() > unknown_count(p.equalities))
       return std::nullopt;
     state.zero_ratios.clear();
     state.hump_ratios = humps;
-    auto sol = solve_min_length_active(p, f_m, zeta, state);
+    auto sol = solve_active_set(p, f_m, zeta, state);
+    // An impulse the solve drove to vanish (amplitude to 0, slightly negative, or onto its
+    // neighbour) marks an optimum of fewer impulses: the band needs n - 1 (the count rule
+    // reads undamped bands). The same set is solved again with that impulse gone, so the
+    // answer carries no near-zero impulse, and no_impulse_helps still proves that no extra
+    // one would shorten it. (12 scan designs that went to SLSQP now settle here; 10 fast
+    // answers lost an impulse of amplitude <= 5.5e-8, at the same length.)
+    if (sol && n > 2) {
+      if (auto fewer = without_vanishing(sol->state)) {
+        state = std::move(*fewer);
+        humps = state.hump_ratios;
+        --n;
+        joined = -1.0;
+        continue;
+      }
+    }
     if (!sol || !positive_and_ordered(sol->state)) {
       // A hump that joined both edges can leave no shaper of n impulses holding all three
       // at vtol (damped bands: the optimum holds the hump and one edge, the other edge below

@@ -257,6 +257,27 @@ TEST(SiFast, JoinedHumpSendsTheNearerEdgeAway) {
     expect_fast_at_slsqp_length(I, z, v);
 }
 
+TEST(SiFast, VanishingImpulseLeavesTheSet) {
+  // The count rule (undamped bands) asks for one impulse more than these damped bands need:
+  // the solve drives one impulse to vanish (amplitude to 0 or onto its neighbour), which
+  // positivity refused and the design went to SLSQP, or which stayed in the answer as an
+  // impulse of amplitude 2.6e-8 (I 0.63). The impulse now leaves and the set is solved
+  // with one fewer.
+  expect_fast_at_slsqp_length(0.07, 0.07, 0.05);  // two impulses
+  expect_fast_at_slsqp_length(0.28, 0.07, 0.02);  // three
+  const auto s = qs::solve_si(1.0, 0.12, 0.10, 0.63);
+  ASSERT_TRUE(s.has_value()) << s.error().reason;
+  EXPECT_TRUE(s->active_set);
+  const auto& im = s->sequence.impulses();
+  EXPECT_EQ(im.size(), 3U);
+  for (std::size_t i = 0; i < im.size(); ++i) {
+    EXPECT_GT(im[i].amplitude, 1e-3) << "impulse " << i;
+    if (i > 0) {
+      EXPECT_GT(im[i].time_s - im[i - 1].time_s, 1e-3 * s->objective) << "impulse " << i;
+    }
+  }
+}
+
 TEST(SiFast, AgreesWithSlsqpOnSeededRequests) {
   const unsigned seed = 20261214;
   std::mt19937 rng(seed);
