@@ -597,7 +597,7 @@ std::optional<BandShaper> fs_active_from(std::size_t n, double f_m, double zeta,
       v[k] = residual_vibration(seq, samples[k].ratio * f_m, zeta);
   };
   curve(sequence_of(state));
-  const std::size_t cap = 2 * n - 2;  // sample rows beside unity gain: at most unknowns - 1
+  std::size_t cap = 2 * n - 2;  // sample rows beside unity gain: at most unknowns - 1
   std::vector<std::size_t> active{0, v.size() - 1};  // the band edges, and the humps
   for (std::size_t k = 1; k + 1 < v.size() && humps; ++k)
     if (v[k] >= 0.5 * vtol && v[k] >= v[k - 1] && v[k] >= v[k + 1]) active.push_back(k);
@@ -610,14 +610,27 @@ std::optional<BandShaper> fs_active_from(std::size_t n, double f_m, double zeta,
   std::vector<std::vector<std::size_t>> seen;  // active sets tried: a repeat is a cycle
   for (int round = 0; round < 16; ++round) {
     std::sort(active.begin(), active.end());
-    if (std::find(seen.begin(), seen.end(), active) != seen.end()) return std::nullopt;
-    seen.push_back(active);
+    std::vector<std::size_t> key = active;
+    key.push_back(n);
+    if (std::find(seen.begin(), seen.end(), key) != seen.end()) return std::nullopt;
+    seen.push_back(key);
     ActiveSetProblem p;
     p.equalities.impulses = n;
     p.equalities.at_model = ModelCondition::kNone;
     for (const std::size_t k : active) p.at_level.push_back(samples[k]);
     p.max_iterations = 20;
     auto sol = solve_active_set(p, f_m, zeta, state);
+    // A vanishing impulse leaves, as in si_active_from (4 of the 54 scan designs that went
+    // to SLSQP settle here, at SLSQP's length).
+    if (sol && n > 2) {
+      if (auto fewer = without_vanishing(sol->state)) {
+        state = std::move(*fewer);
+        --n;
+        cap = 2 * n - 2;
+        if (active.size() > cap) return std::nullopt;
+        continue;
+      }
+    }
     if (!sol || !positive_and_ordered(sol->state)) return std::nullopt;
     state = sol->state;
     // Rows: unity gain, then the active samples.

@@ -160,6 +160,26 @@ TEST(FsFast, AgreesWithSlsqpOnSeededRequests) {
   EXPECT_GE(fast, 9) << "seed " << seed << ": the fast path answered " << fast << " of " << kCases;
 }
 
+TEST(FsFast, VanishingImpulseLeavesTheSet) {
+  // Damped bands where the count rule asks for four impulses and the optimum has three: the
+  // solve put two impulses at one time (refused as unordered: these went to SLSQP). The pair
+  // now merges and the set is solved with one impulse fewer, at SLSQP's length.
+  for (const auto& [w, z, n] :
+       {std::tuple{0.40, 0.12, std::size_t{9}}, std::tuple{0.40, 0.12, std::size_t{5}},
+        std::tuple{0.40, 0.05, std::size_t{15}}}) {
+    const std::string where = "width " + std::to_string(w) + " zeta " + std::to_string(z) +
+                              " samples " + std::to_string(n);
+    const auto a = qs::solve_fs(1 - w / 2, 1 + w / 2, z, 0.05, n);
+    const auto b = qs::solve_fs(1 - w / 2, 1 + w / 2, z, 0.05, n, qs::BandSolver::kSlsqp);
+    ASSERT_TRUE(a.has_value()) << where << ": " << a.error().reason;
+    ASSERT_TRUE(b.has_value()) << where << ": " << b.error().reason;
+    EXPECT_TRUE(a->active_set) << where;
+    expect_valid_fs(*a, 1 - w / 2, 1 + w / 2, z, 0.05, n, where);
+    EXPECT_NEAR(a->objective, b->objective, 1e-9 * b->objective) << where;
+    EXPECT_EQ(a->sequence.impulses().size(), b->sequence.impulses().size()) << where;
+  }
+}
+
 TEST(FsFast, TakenOnTheBenchGrid) {
   // bench/bench_design.cpp's BM_Design_Fs grid: all 6 answered by the fast path since the
   // spread start (4 before: the width-0.1 bands went to SLSQP); fewer means a silent fallback.
