@@ -318,9 +318,10 @@ bool no_impulse_helps(const ImpulseSequence& seq, const ActiveSetSolution& sol,
 }
 
 // The state without the impulse an active-set solve drove to vanish: one of |amplitude| <=
-// 1e-6 (dropped), or one within 1e-9 of the length of its neighbour (the two merged at their
-// amplitude-weighted time); times shifted so the first is 0. Empty when there is none, or
-// when what is left is not positive.
+// 1e-6 (dropped), else the most negative one (its positivity bound binds: A = 0, dropped),
+// else one within 1e-9 of the length of its neighbour (the two merged at their
+// amplitude-weighted time); times shifted so the first is 0 (the solver restores unity gain).
+// Empty when there is none, or when what is left is not positive.
 std::optional<SquareState> without_vanishing(const SquareState& st) {
   std::vector<Impulse> im = st.impulses;
   const double span = im.back().time_s;
@@ -330,6 +331,15 @@ std::optional<SquareState> without_vanishing(const SquareState& st) {
       im.erase(im.begin() + static_cast<std::ptrdiff_t>(i));
       changed = true;
     }
+  if (!changed) {
+    const auto neg = std::min_element(im.begin(), im.end(), [](const Impulse& a, const Impulse& b) {
+      return a.amplitude < b.amplitude;
+    });
+    if (neg->amplitude < 0.0) {
+      im.erase(neg);
+      changed = true;
+    }
+  }
   for (std::size_t i = 1; i < im.size() && !changed; ++i)
     if (im[i].time_s - im[i - 1].time_s <= 1e-9 * span) {
       const double a = im[i - 1].amplitude + im[i].amplitude;
@@ -429,8 +439,9 @@ std::optional<BandShaper> si_active_from(std::size_t n, double f_m, double zeta,
     // neighbour) marks an optimum of fewer impulses: the band needs n - 1 (the count rule
     // reads undamped bands). The same set is solved again with that impulse gone, so the
     // answer carries no near-zero impulse, and no_impulse_helps still proves that no extra
-    // one would shorten it. (12 scan designs that went to SLSQP now settle here; 10 fast
-    // answers lost an impulse of amplitude <= 5.5e-8, at the same length.)
+    // one would shorten it. (12 scan designs that went to SLSQP now settle here, 2 more
+    // since a negative amplitude also leaves; 10 fast answers lost an impulse of amplitude
+    // <= 5.5e-8, at the same length.)
     if (sol && n > 2) {
       if (auto fewer = without_vanishing(sol->state)) {
         state = std::move(*fewer);

@@ -265,6 +265,7 @@ TEST(SiFast, VanishingImpulseLeavesTheSet) {
   // with one fewer.
   expect_fast_at_slsqp_length(0.07, 0.07, 0.05);  // two impulses
   expect_fast_at_slsqp_length(0.28, 0.07, 0.02);  // three
+  expect_fast_at_slsqp_length(0.70, 0.03, 0.04);  // four: an amplitude went negative
   const auto s = qs::solve_si(1.0, 0.12, 0.10, 0.63);
   ASSERT_TRUE(s.has_value()) << s.error().reason;
   EXPECT_TRUE(s->active_set);
