@@ -743,14 +743,20 @@ Expected<BandShaper> solve_si(double frequency_hz, double zeta, double vtol, dou
   std::optional<BandShaper> best;
   std::string reasons;
   if (solver == BandSolver::kFast) {
-    // The first impulse count of the SLSQP path below; instead of also trying one more
-    // impulse, the multipliers show that none would help (no_impulse_helps). When the fast
-    // path finds nothing verified the whole design goes to SLSQP.
-    if (auto r =
-            si_active(static_cast<std::size_t>(first), frequency_hz, zeta, vtol, lo, hi, bands)) {
-      best = std::move(*r);
-      best->tree_impulses = first;
-    }
+    // The first impulse count of the SLSQP path below, then one fewer: the count rule reads
+    // the widest undamped multi-hump EI, and the optimum of wide or damped bands often has
+    // one impulse less (SLSQP's answers there carry an impulse of zero amplitude, or two at
+    // one time); from the rule's count the active-set descent finds no set that settles (20
+    // of the 330 scan designs, the bench grid's last SLSQP one among them). Instead of also
+    // trying one more impulse, the multipliers show that none would help (no_impulse_helps),
+    // which also holds an answer with fewer impulses to the optimum of any count. When the
+    // fast path finds nothing verified the whole design goes to SLSQP.
+    for (int n = first; n >= std::max(2, first - 1) && !best; --n)
+      if (auto r =
+              si_active(static_cast<std::size_t>(n), frequency_hz, zeta, vtol, lo, hi, bands)) {
+        best = std::move(*r);
+        best->tree_impulses = first;
+      }
   }
   const bool fast = best.has_value();
   for (int n = first; n <= 8 && !fast; ++n) {

@@ -221,8 +221,9 @@ TEST(ActiveSet, OffRowsStartAnswersAtOnceWhenAsked) {
 namespace {
 
 // The SI at 1 Hz for (I, zeta, vtol): answered by the fast path, valid, at SLSQP's length
-// (1e-9) with SLSQP's impulse count.
-void expect_fast_at_slsqp_length(double I, double z, double v) {
+// (1e-9) with SLSQP's impulse count (same_count), the answer left in *out when given.
+void expect_fast_at_slsqp_length(double I, double z, double v, qs::BandShaper* out = nullptr,
+                                 bool same_count = true) {
   const std::string where =
       "I " + std::to_string(I) + " zeta " + std::to_string(z) + " vtol " + std::to_string(v);
   const auto a = qs::solve_si(1.0, z, v, I);
@@ -232,7 +233,10 @@ void expect_fast_at_slsqp_length(double I, double z, double v) {
   EXPECT_TRUE(a->active_set) << where;
   expect_valid_si(*a, 1.0, z, v, I, where);
   EXPECT_NEAR(a->objective, b->objective, 1e-9 * b->objective) << where;
-  EXPECT_EQ(a->sequence.impulses().size(), b->sequence.impulses().size()) << where;
+  if (same_count) {
+    EXPECT_EQ(a->sequence.impulses().size(), b->sequence.impulses().size()) << where;
+  }
+  if (out != nullptr) *out = *a;
 }
 
 }  // namespace
@@ -279,6 +283,21 @@ TEST(SiFast, VanishingImpulseLeavesTheSet) {
   }
 }
 
+TEST(SiFast, OneImpulseFewerThanTheCountRule) {
+  // Wide or damped bands whose optimum has one impulse fewer than the count rule (the widest
+  // undamped multi-hump EI) gives: from the rule's count no set settled and these went to
+  // SLSQP, whose answers carry a zero or doubled impulse. The fast path now also tries one
+  // impulse fewer; its answer is SLSQP's length with the impulses SLSQP's really are.
+  for (const auto& [I, z, v, count] :
+       {std::tuple{0.8, 0.1, 0.05, std::size_t{4}}, std::tuple{0.77, 0.12, 0.04, std::size_t{4}},
+        std::tuple{0.98, 0.03, 0.05, std::size_t{5}}}) {
+    qs::BandShaper a;
+    expect_fast_at_slsqp_length(I, z, v, &a, false);
+    EXPECT_EQ(a.sequence.impulses().size(), count) << "I " << I;
+    EXPECT_LT(a.sequence.impulses().size(), static_cast<std::size_t>(a.tree_impulses)) << "I " << I;
+  }
+}
+
 TEST(SiFast, AgreesWithSlsqpOnSeededRequests) {
   const unsigned seed = 20261214;
   std::mt19937 rng(seed);
@@ -307,10 +326,11 @@ TEST(SiFast, AgreesWithSlsqpOnSeededRequests) {
 }
 
 TEST(SiFast, TakenOnTheBenchGrid) {
-  // bench/bench_design.cpp's BM_Design_Si grid. The fast path answers 29 of the 30 (17 before
-  // the narrow-band start and the other edge sets, 19 before the descent on the manifold, 25
+  // bench/bench_design.cpp's BM_Design_Si grid. The fast path answers all 30 (17 before the
+  // narrow-band start and the other edge sets, 19 before the descent on the manifold, 25
   // before the restore's halving rule, 26 before a joined hump could send the nearer edge
-  // away; the rest go to SLSQP, see docs/shapers.md); fewer means a silent fallback.
+  // away, 29 before one impulse fewer than the count rule's was tried; see docs/shapers.md);
+  // fewer means a silent fallback.
   // Each answer is cross-checked against SLSQP.
   int fast = 0, cases = 0;
   std::string which;
@@ -330,7 +350,7 @@ TEST(SiFast, TakenOnTheBenchGrid) {
         ASSERT_TRUE(b.has_value()) << where;
         EXPECT_NEAR(a->objective, b->objective, 1e-6 * b->objective) << where;
       }
-  EXPECT_GE(fast, 29) << "fast path on " << fast << " of " << cases << ":" << which;
+  EXPECT_GE(fast, 30) << "fast path on " << fast << " of " << cases << ":" << which;
 }
 
 TEST(SiFast, HumpRowsStayInsideTheBand) {
@@ -359,9 +379,9 @@ TEST(SiFast, DesignReportsTheSolver) {
   ASSERT_TRUE(s.has_value()) << s.error().reason;
   EXPECT_EQ(s->method, qs::Method::kSolved);
   EXPECT_EQ(s->solver, "active-set");
-  spec.mode = {1.0, 0.1};
-  spec.insensitivity = 0.8;
-  spec.vtol = 0.05;  // the one it does not (four impulses, damped: no start settles)
+  spec.mode = {1.0, 0.12};
+  spec.insensitivity = 0.35;
+  spec.vtol = 0.02;  // one it does not (four impulses, damped, V 0.02: no start settles)
   const auto t = qs::design(qs::Family::kSi, spec);
   ASSERT_TRUE(t.has_value()) << t.error().reason;
   EXPECT_EQ(t->solver, "slsqp");
