@@ -238,6 +238,31 @@ BandBound band_bound(const ImpulseSequence& seq, double zeta, double f_lo_hz, do
   const double d0 = 0.5 * (w_hi - w_lo) / pieces;
   for (std::size_t k = first; k-- > 0;)
     stack.push_back({w_lo + (2.0 * static_cast<double>(k) + 1.0) * d0, d0});
+  // g and its first two derivatives at w, and the Taylor bound of g over |s| <= d about w:
+  // max of g + g1 s + k s^2 / 2 with k = g2 + G3 d / 3 (the remainder, the third derivative
+  // at some point times s^3 / 6, is at most G3 d s^2 / 6; the vertex when concave and
+  // inside). (G3 d, as first written, is three times the remainder: 40 % more evaluations.)
+  struct Taylor {
+    double g, g1, g2, up;
+  };
+  auto taylor = [&](double w, double d) {
+    ++out.evaluations;
+    Cx f = 0, f1 = 0, f2 = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Cx e = seq[i].amplitude * std::exp(w * lam[i]);
+      f += e;
+      f1 += lam[i] * e;
+      f2 += lam[i] * lam[i] * e;
+    }
+    Taylor t{};
+    t.g = std::norm(f);
+    t.g1 = 2.0 * (std::conj(f) * f1).real();
+    t.g2 = 2.0 * (std::norm(f1) + (std::conj(f) * f2).real());
+    const double k = t.g2 + g3 * d / 3.0, a = std::abs(t.g1);
+    t.up = k < 0.0 && a < -k * d ? t.g + a * a / (-2.0 * k) : t.g + a * d + 0.5 * k * d * d;
+    peak2 = std::max(peak2, t.g);
+    return t;
+  };
   while (!stack.empty()) {
     const Piece p = stack.back();
     stack.pop_back();
@@ -245,32 +270,29 @@ BandBound band_bound(const ImpulseSequence& seq, double zeta, double f_lo_hz, do
       out.holds = false;
       break;
     }
-    ++out.evaluations;
-    Cx f = 0, f1 = 0, f2 = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const Cx e = seq[i].amplitude * std::exp(p.c * lam[i]);
-      f += e;
-      f1 += lam[i] * e;
-      f2 += lam[i] * lam[i] * e;
-    }
-    const double g = std::norm(f);
-    const double g1 = 2.0 * (std::conj(f) * f1).real();
-    const double g2 = 2.0 * (std::norm(f1) + (std::conj(f) * f2).real());
-    peak2 = std::max(peak2, g);
-    if (g > limit) {
+    const Taylor t = taylor(p.c, p.d);
+    if (t.g > limit) {
       out.holds = false;
       break;
     }
-    // max over |s| <= d of g + g1 s + k s^2 / 2: the vertex when concave and inside.
-    const double k = g2 + g3 * p.d, a = std::abs(g1);
-    const double up =
-        k < 0.0 && a < -k * p.d ? g + a * a / (-2.0 * k) : g + a * p.d + 0.5 * k * p.d * p.d;
-    if (up <= limit) {
-      bound2 = std::max(bound2, up);
-    } else {
-      stack.push_back({p.c + 0.5 * p.d, 0.5 * p.d});
-      stack.push_back({p.c - 0.5 * p.d, 0.5 * p.d});
+    if (t.up <= limit) {
+      bound2 = std::max(bound2, t.up);
+      continue;
     }
+    // Monotone on the piece (|g'| >= |g1| - (|g2| + G3 d) d > 0 throughout): its maximum is
+    // g at the end g rises towards, evaluated exactly. Next to a band edge at the level, where
+    // the Taylor bound alone halved the piece some 15 times, this ends it at once.
+    if (std::abs(t.g1) > (std::abs(t.g2) + g3 * p.d) * p.d && out.evaluations < max_evaluations) {
+      const Taylor e = taylor(p.c + (t.g1 > 0.0 ? p.d : -p.d), 0.0);
+      if (e.g > limit) {
+        out.holds = false;
+        break;
+      }
+      bound2 = std::max(bound2, e.g);
+      continue;
+    }
+    stack.push_back({p.c + 0.5 * p.d, 0.5 * p.d});
+    stack.push_back({p.c - 0.5 * p.d, 0.5 * p.d});
   }
   out.peak = std::sqrt(peak2) / gain;
   out.bound = out.holds ? std::sqrt(bound2) / gain : 0.0;

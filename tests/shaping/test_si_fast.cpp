@@ -73,6 +73,19 @@ TEST(BandBound, ProvesWhatDenseSamplingShowsAndRefusesWhatItDoesNot) {
                std::invalid_argument);
 }
 
+TEST(BandBound, MonotoneEndsAtTheBandEdges) {
+  // Undamped ZV on the band whose edges sit at the level (V = |cos(pi r / 2)| = 0.05): the
+  // proof to 1e-11 above the level. The curve rises monotonically to both edges; evaluated
+  // there, they end the proof in 9 evaluations, where halving alone took 43.
+  const double low = 2.0 / std::acos(-1.0) * std::acos(0.05);
+  const qs::BandBound b = qs::band_bound(qs::zv(1.0, 0.0), 0.0, low, 2.0 - low, 0.05 + 1e-11);
+  EXPECT_TRUE(b.holds);
+  EXPECT_NEAR(b.peak, 0.05, 1e-12);  // the edges' value
+  EXPECT_LE(b.evaluations, 10U);
+  // Just below the edges' value the proof is refused (an edge evaluated exceeds it).
+  EXPECT_FALSE(qs::band_bound(qs::zv(1.0, 0.0), 0.0, low, 2.0 - low, 0.05 - 1e-9).holds);
+}
+
 TEST(ActiveSet, TwoImpulseLowEdgeMatchesClosedForm) {
   // Two free impulses, unity gain and V = vtol at one frequency ratio lo, minimum length:
   // the optimum is A = [1/2, 1/2] (V(r) = |cos(pi r f t_2)|), so t_2 = acos(vtol) / (pi lo f).

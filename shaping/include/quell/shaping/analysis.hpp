@@ -91,9 +91,11 @@ struct BandBound {
 /// Whether residual(f) <= level for every f in [f_lo_hz, f_hi_hz], proven rather than
 /// sampled: with g = |C + iS|^2 as a function of w = 2 pi f, each piece [c - d, c + d] is
 /// bounded by the Taylor expansion at its centre, g(c + s) <= g(c) + g'(c) s + K s^2 / 2 with
-/// K = g''(c) + G3 d and G3 >= |g'''| on the whole band (G3 = 2 (S0 S3 + 3 S1 S2),
+/// K = g''(c) + G3 d / 3 and G3 >= |g'''| on the whole band (G3 = 2 (S0 S3 + 3 S1 S2),
 /// S_k = sum |A_i| |lambda_i|^k, lambda_i the impulses' complex exponents, |exp| <= 1);
-/// pieces not proven are halved. holds = false when a centre exceeds the level or
+/// a piece on which g is monotone (|g'(c)| > (|g''(c)| + G3 d) d) is bounded by g at the end
+/// it rises towards, evaluated; other pieces not proven are halved. holds = false when an
+/// evaluated point exceeds the level or
 /// max_evaluations centres did not finish the proof (a maximum tangent to the level within
 /// rounding). Cost: a few evaluations per piece, concentrated next to maxima at the level.
 BandBound band_bound(const ImpulseSequence& seq, double zeta, double f_lo_hz, double f_hi_hz,
