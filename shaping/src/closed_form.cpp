@@ -142,7 +142,9 @@ ImpulseSequence ei_multi_hump_undamped(double frequency_hz, double vtol, int hum
   // Cosine coefficients in theta by a DFT on a grid fine enough to be exact; impulse k
   // (time k T/2) carries harmonic |2k - (n - 1)|.
   const std::size_t grid = 8 * n;
-  std::vector<double> amps(n), times(n);
+  std::vector<double> amps(n), times(n), at(grid);  // at: R on the grid, once for every k
+  for (std::size_t j = 0; j < grid; ++j)
+    at[j] = vib(kTwoPi * static_cast<double>(j) / static_cast<double>(grid));
   const double t = 1.0 / frequency_hz;
   for (std::size_t k = 0; k < n; ++k) {
     const auto h =
@@ -150,7 +152,7 @@ ImpulseSequence ei_multi_hump_undamped(double frequency_hz, double vtol, int hum
     double c = 0.0;
     for (std::size_t j = 0; j < grid; ++j) {
       const double th = kTwoPi * static_cast<double>(j) / static_cast<double>(grid);
-      c += vib(th) * std::cos(static_cast<double>(h) * th);
+      c += at[j] * std::cos(static_cast<double>(h) * th);
     }
     c /= static_cast<double>(grid);
     amps[k] = c;  // R = sum A_k exp(i h_k theta): pairs +-h give 2 A cos(h theta), and c_h = A
