@@ -304,13 +304,21 @@ bool no_impulse_helps(const ImpulseSequence& seq, const ActiveSetSolution& sol,
   for (std::size_t j = 0; j < h; ++j) freqs.push_back(sol.state.hump_ratios[j] * f_m);
   for (const VibrationLimit& e : edges) freqs.push_back(e.ratio * f_m);
   constexpr int kTimes = 64;
+  // The unit impulse's vector at t_i = i t_n / 64 for each row: vibration_vector at t = 0,
+  // then times q = (its vector at t_n / 64) / (its vector at 0) per step, since the vector
+  // of a unit impulse at t is exp(-zeta w (t_n - t)) exp(i w_d t).
+  std::vector<std::complex<double>> d(rows.size()), q(rows.size());
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    const Impulse first{0.0, 1.0}, second{t_n / kTimes, 1.0};
+    d[r] = vibration_vector(std::span<const Impulse>(&first, 1), freqs[r], zeta, t_n);
+    q[r] = vibration_vector(std::span<const Impulse>(&second, 1), freqs[r], zeta, t_n) / d[r];
+  }
   for (int i = 0; i <= kTimes; ++i) {
-    const Impulse added{t_n * i / kTimes, 1.0};
     double p = sol.multipliers[0];
     for (std::size_t r = 0; r < rows.size(); ++r) {
-      const std::complex<double> d =
-          vibration_vector(std::span<const Impulse>(&added, 1), freqs[r], zeta, t_n);
-      p += rows[r].second * (rows[r].first.real() * d.real() + rows[r].first.imag() * d.imag());
+      p += rows[r].second *
+           (rows[r].first.real() * d[r].real() + rows[r].first.imag() * d[r].imag());
+      d[r] *= q[r];
     }
     if (p < -1e-9) return false;
   }
