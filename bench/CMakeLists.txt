@@ -10,3 +10,13 @@ target_sources(quell_bench PRIVATE bench_identify.cpp)
 target_link_libraries(quell_bench PRIVATE quell::identify)
 target_sources(quell_bench PRIVATE bench_links.cpp)
 target_link_libraries(quell_bench PRIVATE quell::planner)
+
+# Instruction counts of single designs under valgrind (bench/instructions.sh): built when
+# valgrind's client-request header is present (Debian package valgrind, scripts/install-deps.sh).
+include(CheckIncludeFileCXX)
+check_include_file_cxx(valgrind/callgrind.h QUELL_HAVE_CALLGRIND)
+if(QUELL_HAVE_CALLGRIND)
+  add_executable(quell_instructions instructions.cpp)
+  target_link_libraries(quell_instructions PRIVATE quell::shaping)
+  target_compile_options(quell_instructions PRIVATE -Wall -Wextra)
+endif()

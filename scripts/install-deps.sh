@@ -12,6 +12,8 @@ packages=(
   libpolyclipping-dev
   # Browser test of the HTML study report (tests/cli/test_cli_study.cpp): headless Chromium.
   chromium
+  # Instruction counts of single designs (bench/instructions.sh): valgrind and its headers.
+  valgrind
   # OMPL's CMake config names these Boost libraries by path without depending on their -dev packages.
   libboost-filesystem-dev libboost-serialization-dev libboost-system-dev
 )

@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Instruction counts per design over the bench SI and FS grids (bench/bench_design.cpp's
+# BM_Design_Si and BM_Design_Fs), one design per valgrind run, and their medians: the measure
+# for comparing two trees on this VM, whose speed drifts. Usage:
+#   bash bench/instructions.sh [BUILD_DIR]     (default build/release; needs valgrind)
+# Output: one line per design (family, parameters, instructions, solver), then the medians.
+set -euo pipefail
+build=${1:-build/release}
+tool="$build/bench/quell_instructions"
+if [ ! -x "$tool" ]; then
+  echo "instructions.sh: $tool not found (build the release preset; it needs valgrind's headers)" >&2
+  exit 2
+fi
+command -v valgrind >/dev/null || { echo "instructions.sh: valgrind not installed" >&2; exit 2; }
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+count() {  # family args... -> "instructions solver"
+  local ir solver
+  ir=$(valgrind --tool=callgrind --instr-atstart=no --callgrind-out-file="$out/cg.out" \
+    "$tool" "$@" 2>&1 >"$out/solver" | awk '/refs:/ {gsub(",", "", $4); print $4}')
+  solver=$(cat "$out/solver")
+  echo "$ir $solver"
+}
+median() { sort -n | awk '{a[NR] = $1} END {print a[int(NR / 2) + 1]}'; }  # sorted[size / 2], as the bench
+: >"$out/si"
+for I in 0.05 0.2 0.3 0.5 0.8; do for z in 0 0.05 0.1; do for v in 0.03 0.05; do
+  r=$(count si "$I" "$z" "$v")
+  echo "si I=$I zeta=$z V=$v $r"
+  echo "$r" >>"$out/si"
+done; done; done
+: >"$out/fs"
+for w in 0.1 0.3 0.6; do for z in 0 0.1; do
+  r=$(count fs "$w" "$z" 9)
+  echo "fs width=$w zeta=$z samples=9 $r"
+  echo "$r" >>"$out/fs"
+done; done
+echo "median instructions: si $(cut -d' ' -f1 "$out/si" | median) ($(grep -c active-set "$out/si") of 30 active-set)," \
+  "fs $(cut -d' ' -f1 "$out/fs" | median) ($(grep -c active-set "$out/fs") of 6 active-set)"
