@@ -621,10 +621,10 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
   Eigen::VectorXd mu;
   // (The rows backtrack() accepts are those of the new point: evaluated once.) Without KKT
   // Newton to follow (newton_off_rows = false) the restore also gives up once it crawls: two
-  // steps in a row cut to 1/8 or less that lower |g| by under 10 %. Such a restore reached
-  // the rows in none of the bench grid's or the 330-design scan's cases where it mattered,
-  // after up to 110 row evaluations; one crawling step alone can precede a fast approach (an
-  // off-grid design lost to SLSQP when one was enough).
+  // steps in a row cut to 1/8 or less that lower |g| by under 10 % (the bench grid and a
+  // 330-design scan keep every fast answer with this rule, and I 0.2 / zeta 0 / V 0.03 saves
+  // about 110 row evaluations); one crawling step alone can precede a fast approach (an
+  // off-grid design went to SLSQP when one was enough).
   auto restore = [&](int steps) -> bool {
     ar.eval(x, g, jac);
     ++sol.jacobian_evaluations;
