@@ -39,11 +39,12 @@ std::optional<ImpulseSequence> si_fit(double frequency_hz, double zeta, double v
 
 /// How the SI is solved. kFast: the active-set KKT Newton (constrained.hpp,
 /// solve_min_length_active) from the SLSQP path's starts, the active set grown and shrunk
-/// from the band check and the multipliers' signs; SLSQP when that path finds no verified
-/// shaper. kSlsqp: SLSQP only (the cross-check, and the benchmark's baseline). Both return
-/// shapers verified against the whole band. FS takes the same choice: kFast is the active set
-/// of samples (a vertex when as many bind as there are unknowns), kSlsqp SLSQP from several
-/// starts and impulse counts. (LS has one solver.)
+/// from the band check and the multipliers' signs, an impulse the solve drives to vanish
+/// dropped (the set solved again with one fewer), at the tree's or rule's impulse count and
+/// then one fewer; SLSQP when that path finds no verified shaper. kSlsqp: SLSQP only (the
+/// cross-check, and the benchmark's baseline). Both return shapers verified against the whole band.
+/// FS takes the same choice: kFast is the active set of samples (a vertex when as many bind as
+/// there are unknowns), kSlsqp SLSQP from several starts and impulse counts. (LS has one solver.)
 enum class BandSolver { kFast, kSlsqp };
 
 struct BandShaper {
