@@ -228,12 +228,12 @@ std::optional<ActiveSetSolution> limited_active_from(const SquareProblem& family
 
 // The fast path of solve_negative_limited: the active-set loop (limited_active_from) from
 // the unlimited shaper, its first rows the violated limits at their level and a subset of the
-// partial sums the unlimited shaper holds at +-P. Every subset the unknowns leave room for is
-// tried straight at the levels asked and the shortest settled shaper wins; only when none
-// settles is each subset held along a path of levels, moved geometrically from what the
-// unlimited shaper leaves at each limit (t = 0, where it solves the rows) to the level asked
-// (t = 1), then the loop at t = 1 (Newton straight onto a vertex far from the start diverges;
-// the report's 7 Hz example needs this path).
+// partial sums the unlimited shaper holds at +-P. Every subset the unknowns leave room for
+// (the empty one too) is tried straight at the levels asked and the shortest settled shaper
+// wins; only when none settles is each subset held along a path of levels, moved
+// geometrically from what the unlimited shaper leaves at each limit (t = 0, where it solves
+// the rows) to the level asked (t = 1), then the loop at t = 1 (Newton straight onto a vertex
+// far from the start diverges; the report's 7 Hz example needs this path).
 std::optional<ActiveSetSolution> limited_active(const SquareProblem& family,
                                                 const std::vector<VibrationLimit>& limits,
                                                 double peak, double frequency_hz, double zeta,
@@ -250,15 +250,17 @@ std::optional<ActiveSetSolution> limited_active(const SquareProblem& family,
     if (std::abs(ps[j]) >= peak * (1.0 - 1e-9))
       first.sums.push_back({j, ps[j] > 0.0 ? 1.0 : -1.0, peak});
   const std::size_t count = equation_count(family) + first.limits.size() + first.sums.size();
-  // Every subset of those partial sums the unknowns leave room for, the largest first (the
-  // problem is not convex: from one first set the loop follows one local optimum, and the
-  // SLSQP path it replaces keeps the shortest of several starts).
+  // Every subset of those partial sums the unknowns leave room for, the largest first and the
+  // empty one last (the problem is not convex: from one first set the loop follows one local
+  // optimum, and the SLSQP path it replaces keeps the shortest of several starts). Without
+  // the empty set a random negative ZV request (P 2.38, a limit at 6.7 Hz) settled at a shaper
+  // 52 % longer than SLSQP's, whose partial sums all lie inside +-P.
   std::vector<LimitedRows> tries;
   const std::size_t room =
       std::min(first.sums.size(),
                unknown_count(family) - std::min(unknown_count(family), count - first.sums.size()));
   const std::size_t k = first.sums.size();
-  for (std::size_t size = room + 1; size-- > 1;)
+  for (std::size_t size = room + 1; size-- > 0;)
     for (std::size_t mask = 0; mask < (std::size_t{1} << k); ++mask) {
       if (static_cast<std::size_t>(std::popcount(mask)) != size) continue;
       LimitedRows r{first.limits, {}};

@@ -280,6 +280,38 @@ TEST(NegativeLimitedFast, TakenOnTheBenchGrid) {
   EXPECT_GE(fast, 6) << "fast path on " << fast << " of " << cases << "; missed:" << missed;
 }
 
+TEST(NegativeLimitedFast, TheEmptySetOfPartialSumsIsTried) {
+  // Two negative ZV requests from random cross-checks (seeds 5 and 9 of a 150-request scan,
+  // a limit at a share of what the unlimited shaper leaves at a high mode). Their shortest
+  // shapers hold no partial sum at +-P; before the fast path tried that set it answered the
+  // first 52 % longer than SLSQP, and the second (where SLSQP finds none) not at all.
+  struct Request {
+    double peak, zeta, limit_hz, level;
+  };
+  for (const Request& r :
+       {Request{2.3770803281771986, 0.016133879457164057, 6.7230527524738175, 3.2795263983400731},
+        Request{1.5355359517862039, 0.080073863711290327, 9.5303484912520311, 1.604704707282478}}) {
+    const std::string where =
+        "P " + std::to_string(r.peak) + " limit at " + std::to_string(r.limit_hz) + " Hz";
+    const std::vector<qs::ModeLimit> lim{{r.limit_hz, 0.0, r.level}};
+    const auto a =
+        qs::solve_negative_limited(qs::NegativeKind::kZv, 1.0, r.zeta, r.peak, 0.05, lim);
+    ASSERT_TRUE(a.has_value()) << where << ": " << a.error().reason;
+    EXPECT_EQ(a->solver, "active-set") << where;
+    expect_valid_limited(*a, qs::NegativeKind::kZv, 1.0, r.zeta, r.peak, 0.05, lim, where);
+    double sum = 0.0;
+    for (std::size_t i = 0; i + 1 < a->sequence.size(); ++i) {
+      sum += a->sequence[i].amplitude;
+      EXPECT_LT(std::abs(sum), r.peak * (1 - 1e-3)) << where << " partial sum " << i;
+    }
+    const auto b = qs::solve_negative_limited(qs::NegativeKind::kZv, 1.0, r.zeta, r.peak, 0.05, lim,
+                                              qs::BandSolver::kSlsqp);
+    if (b) {
+      EXPECT_LE(a->sequence.duration_s(), b->sequence.duration_s() * (1 + 1e-6)) << where;
+    }
+  }
+}
+
 TEST(FsFast, DesignReportsTheSolver) {
   qs::ShaperSpec spec;
   spec.mode = {1.0, 0.0};
