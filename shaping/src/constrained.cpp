@@ -784,7 +784,7 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
     };
     Eigen::VectorXd res = kkt_residual(g, jac, mu);
     Eigen::MatrixXd kkt = Eigen::MatrixXd::Zero(m + k, m + k);
-    int restarts = 0;
+    int restarts = 0, crawling = 0;
     for (int it = 0; it < problem.max_iterations && !converged; ++it) {
       if (res.tail(k).lpNorm<Eigen::Infinity>() <= 1e-13 &&
           res.head(m).lpNorm<Eigen::Infinity>() <= 1e-11) {
@@ -826,6 +826,8 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
         }
       }
       ++sol.iterations;
+      crawling = improved && res.norm() > 0.9 * norm0 ? crawling + 1 : 0;
+      if (problem.quit_when_crawling && crawling >= 3) break;
       // A stalled line search: back onto the constraints, fresh multipliers, go on (a few
       // times at most).
       if (!improved && (++restarts > 2 || !restore(10))) break;
@@ -874,6 +876,7 @@ Expected<ActiveSetSolution> solve_active_set(const ActiveSetProblem& problem, do
   RowMatrix jac, jp;
   ActiveSetSolution sol;
   // Newton on the square system, backtracking on |g|.
+  int crawling = 0;
   for (int it = 0;; ++it) {
     ar.eval(x, g, jac);
     ++sol.jacobian_evaluations;
@@ -882,10 +885,13 @@ Expected<ActiveSetSolution> solve_active_set(const ActiveSetProblem& problem, do
     if (g.lpNorm<Eigen::Infinity>() <= 1e-13 || it >= problem.max_iterations) break;
     const Eigen::VectorXd step = jac.partialPivLu().solve(-g);
     if (!step.allFinite()) return no_solution("the active rows' Jacobian is singular");
-    const double lambda = ar.backtrack(x, step, g.norm(), gp, jp, sol.jacobian_evaluations);
+    const double norm0 = g.norm();
+    const double lambda = ar.backtrack(x, step, norm0, gp, jp, sol.jacobian_evaluations);
     if (lambda == 0.0) break;
     x += lambda * step;
     ++sol.iterations;
+    crawling = lambda <= 0.125 && gp.norm() > 0.9 * norm0 ? crawling + 1 : 0;
+    if (problem.quit_when_crawling && crawling >= 2) break;
   }
   sol.max_equation_error = g.lpNorm<Eigen::Infinity>();
   if (!(sol.max_equation_error <= 1e-12))

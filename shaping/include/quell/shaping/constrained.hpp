@@ -101,6 +101,11 @@ struct ActiveSetProblem {
   /// or far), run KKT Newton from where it stalled. false: answer "no solution" at once, for
   /// callers with another row set or start to try next.
   bool newton_off_rows = true;
+  /// Give up on a set once Newton crawls: on a vertex (as many rows as unknowns) after two
+  /// steps in a row cut to 1/8 or less that lower |g| by under 10 %; KKT Newton after three
+  /// steps in a row that lower its residual by under 10 %. For callers that try many row sets
+  /// and keep the best, where a set reached only by crawling costs most and rarely wins.
+  bool quit_when_crawling = false;
   int max_iterations = 40;
 };
 
