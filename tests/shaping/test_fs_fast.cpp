@@ -2,6 +2,7 @@
 // rows, solve_active_set in constrained.hpp) against SLSQP on the same requests, a closed-form
 // vertex, and the bench grids they must cover.
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -251,6 +252,57 @@ TEST(NegativeLimitedFast, AgreesWithSlsqpOnSeededRequests) {
   // written; fewer is a regression.
   EXPECT_GE(bound, 18) << "seed " << seed;
   EXPECT_GE(fast, 17) << "seed " << seed << ": the fast path answered " << fast << " of " << bound;
+}
+
+TEST(NegativeLimitedFast, OneOrTwoLimitsAgainstSlsqp) {
+  // Wider than AgreesWithSlsqpOnSeededRequests: a quarter of the requests carry a second
+  // limit. The fast path is a local method, and so is SLSQP from its starts: on this
+  // non-convex problem each settles in some requests at a longer local optimum than the
+  // other finds. Every answer is checked against its constraints; the counts are floors and
+  // ceilings as measured when this was written (more longer answers, or fewer fast ones, is
+  // a regression).
+  const unsigned seed = 20261215;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> peak(1.0, 3.0), zeta(0.0, 0.1), ratio(3.0, 10.0),
+      share(0.3, 0.9);
+  std::uniform_int_distribution<int> kind(0, 2), second(0, 3);
+  int fast = 0, bound = 0, longer = 0, shorter = 0;
+  double worst = 0.0;
+  std::string longer_at;
+  constexpr int kCases = 60;
+  for (int k = 0; k < kCases; ++k) {
+    const auto kd = static_cast<qs::NegativeKind>(kind(rng));
+    const double p = peak(rng), z = zeta(rng), r = ratio(rng), s = share(rng);
+    const bool two = second(rng) == 0;
+    const double r2 = ratio(rng), s2 = share(rng);
+    const auto free = qs::solve_negative(kd, 1.0, z, p, 0.05);
+    ASSERT_TRUE(free.has_value()) << free.error().reason;
+    std::vector<qs::ModeLimit> limits{{r, 0.0, s * qs::residual_vibration(free->sequence, r, 0.0)}};
+    if (two) limits.push_back({r2, 0.0, s2 * qs::residual_vibration(free->sequence, r2, 0.0)});
+    const std::string where = "seed " + std::to_string(seed) + " case " + std::to_string(k);
+    const auto a = qs::solve_negative_limited(kd, 1.0, z, p, 0.05, limits, qs::BandSolver::kFast);
+    const auto b = qs::solve_negative_limited(kd, 1.0, z, p, 0.05, limits, qs::BandSolver::kSlsqp);
+    if (a) expect_valid_limited(*a, kd, 1.0, z, p, 0.05, limits, where);
+    if (b) expect_valid_limited(*b, kd, 1.0, z, p, 0.05, limits, where);
+    if (!b) continue;
+    ++bound;
+    ASSERT_TRUE(a.has_value()) << where
+                               << ": SLSQP answers, the fast path (SLSQP its fallback) not";
+    if (a->solver == "active-set") ++fast;
+    const double rel = a->sequence.duration_s() / b->sequence.duration_s() - 1.0;
+    worst = std::max(worst, rel);
+    if (rel > 1e-6) {
+      ++longer;
+      longer_at += " " + std::to_string(k) + " (+" + std::to_string(100 * rel) + " %)";
+    }
+    if (rel < -1e-6) ++shorter;
+  }
+  // When written: SLSQP answered all 60, the fast path 50 of them; the fast path's answer was
+  // longer in 4 (+0.07 % to +0.98 %), shorter in none.
+  EXPECT_GE(bound, 60) << "seed " << seed;
+  EXPECT_GE(fast, 50) << "seed " << seed << ": the fast path answered " << fast << " of " << bound;
+  EXPECT_LE(longer, 4) << "longer than SLSQP at" << longer_at << "; shorter in " << shorter;
+  EXPECT_LE(worst, 0.02) << "longer than SLSQP at" << longer_at;
 }
 
 TEST(NegativeLimitedFast, TakenOnTheBenchGrid) {
