@@ -39,6 +39,7 @@ struct DesignArgs {
   std::size_t grid = 5;
   double duration_s = 0.0;
   std::vector<std::string> limits;  // "FREQ_HZ:V[:ZETA]"
+  std::string solver = "fast";
   bool fit = false;
 };
 
@@ -105,6 +106,7 @@ void run_design(const DesignArgs& a) {
   spec.grid_impulses = a.grid;
   spec.duration_s = a.duration_s;
   spec.fit = a.fit;
+  spec.solver = shaping::parse_band_solver(a.solver);
   for (const std::string& l : a.limits) {
     const auto v = parse_fields(kWhere, "--limit", l, 2, 3, "FREQ_HZ:V or FREQ_HZ:V:ZETA");
     spec.limits.push_back({v[0], v.size() == 3 ? v[2] : 0.0, v[1]});
@@ -339,6 +341,12 @@ void add_shaper_commands(CLI::App& app) {
                      "negzv, negzvd, negei: vibration limit FREQ_HZ:V[:ZETA] at another mode "
                      "(repeatable; report's 7 Hz example: --limit 7:0.5); amplitudes are then "
                      "solved too");
+  design
+      ->add_option("--solver", d->solver,
+                   "si, fs, and negzv/negzvd/negei with --limit: fast (active set, SLSQP when it "
+                   "finds nothing), slsqp (SLSQP only), or thorough (both, the shorter kept: "
+                   "with --limit either can settle at a longer local optimum; docs/shapers.md)")
+      ->capture_default_str();
   design
       ->add_option(
           "--multi", d->multi,

@@ -8,6 +8,7 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "quell/core/units.hpp"
@@ -735,6 +736,17 @@ std::optional<ImpulseSequence> si_fit(double frequency_hz, double zeta, double v
   return ImpulseSequence({{0.0, a1}, {t2 * damped_period_s(frequency_hz, zeta), 1.0 - a1}});
 }
 
+const char* band_solver_name(BandSolver solver) {
+  return solver == BandSolver::kFast ? "fast" : solver == BandSolver::kSlsqp ? "slsqp" : "thorough";
+}
+
+BandSolver parse_band_solver(std::string_view name) {
+  for (const BandSolver s : {BandSolver::kFast, BandSolver::kSlsqp, BandSolver::kThorough})
+    if (name == band_solver_name(s)) return s;
+  fail_input("shaping::parse_band_solver",
+             "solver = '" + std::string(name) + "' is not one of fast, slsqp, thorough");
+}
+
 Expected<BandShaper> solve_si(double frequency_hz, double zeta, double vtol, double insensitivity,
                               BandSolver solver) {
   constexpr const char* kWhere = "shaping::solve_si";
@@ -750,7 +762,7 @@ Expected<BandShaper> solve_si(double frequency_hz, double zeta, double vtol, dou
   const int first = vtol == 0.05 && tree < 4 ? tree : impulse_rule(insensitivity, bands);
   std::optional<BandShaper> best;
   std::string reasons;
-  if (solver == BandSolver::kFast) {
+  if (solver != BandSolver::kSlsqp) {
     // The first impulse count of the SLSQP path below, then one fewer: the count rule reads
     // the widest undamped multi-hump EI, and the optimum of wide or damped bands often has
     // one impulse less (SLSQP's answers there carry an impulse of zero amplitude, or two at
@@ -766,20 +778,22 @@ Expected<BandShaper> solve_si(double frequency_hz, double zeta, double vtol, dou
         best->tree_impulses = first;
       }
   }
-  const bool fast = best.has_value();
-  for (int n = first; n <= 8 && !fast; ++n) {
+  const bool slsqp = !best || solver == BandSolver::kThorough;
+  std::optional<BandShaper> found;  // SLSQP's
+  for (int n = first; n <= 8 && slsqp; ++n) {
     // The extra impulse after a success is a cheap try (small budget): its optimum is often
     // the n-impulse one with an impulse vanishing, where SLSQP converges slowly.
     auto r =
-        si_with(static_cast<std::size_t>(n), frequency_hz, zeta, vtol, lo, hi, !best, slsqp_bands);
+        si_with(static_cast<std::size_t>(n), frequency_hz, zeta, vtol, lo, hi, !found, slsqp_bands);
     if (r) {
       r->tree_impulses = first;
-      if (!best || r->objective < best->objective - 1e-12) best = std::move(*r);
+      if (!found || r->objective < found->objective - 1e-12) found = std::move(*r);
       if (n >= first + 1) break;  // one more impulse than the first success is tried
     } else {
       reasons += (reasons.empty() ? "" : "; ") + r.error().reason;
     }
   }
+  if (found && (!best || found->objective < best->objective - 1e-12)) best = std::move(found);
   if (!best)
     return no_solution("si: no shaper with up to 8 impulses keeps V <= " + format_number(vtol) +
                        " on a band of width " + format_number(insensitivity) + " (" + reasons +
@@ -790,7 +804,7 @@ Expected<BandShaper> solve_si(double frequency_hz, double zeta, double vtol, dou
 }
 
 Expected<BandShaper> solve_si_widest(double frequency_hz, double zeta, double vtol,
-                                     double max_length_s) {
+                                     double max_length_s, BandSolver solver) {
   constexpr const char* kWhere = "shaping::solve_si_widest";
   require_positive(kWhere, "frequency_hz", frequency_hz, "Hz");
   require_damping(kWhere, "zeta", zeta);
@@ -801,7 +815,7 @@ Expected<BandShaper> solve_si_widest(double frequency_hz, double zeta, double vt
   // the reach of fewer impulses) is retried a little narrower before counting as too long.
   auto fits = [&](double I) -> std::optional<BandShaper> {
     for (const double d : {0.0, -2e-6, -5e-6}) {
-      auto r = solve_si(frequency_hz, zeta, vtol, I + d);
+      auto r = solve_si(frequency_hz, zeta, vtol, I + d, solver);
       if (r) {
         if (r->sequence.duration_s() <= max_length_s) return std::move(*r);
         return std::nullopt;
@@ -811,7 +825,7 @@ Expected<BandShaper> solve_si_widest(double frequency_hz, double zeta, double vt
   };
   auto best = fits(kNarrowest);
   if (!best) {
-    auto narrow = solve_si(frequency_hz, zeta, vtol, kNarrowest);
+    auto narrow = solve_si(frequency_hz, zeta, vtol, kNarrowest, solver);
     return no_solution("si: even the narrowest band (I = " + format_number(kNarrowest) +
                        ") needs " +
                        (narrow ? format_number(narrow->sequence.duration_s()) + " s"
@@ -845,7 +859,7 @@ Expected<BandShaper> solve_fs(double f_lo_hz, double f_hi_hz, double zeta, doubl
   const int first = impulse_rule(hi - lo, bands);
   std::optional<BandShaper> best;
   std::string reasons;
-  if (solver == BandSolver::kFast) {
+  if (solver != BandSolver::kSlsqp) {
     // The active-set path at the rule's impulse count; instead of also trying one impulse
     // fewer and one more, the multipliers show that no extra impulse would help
     // (no_impulse_helps). When it finds nothing verified the whole design goes to SLSQP.
@@ -855,8 +869,8 @@ Expected<BandShaper> solve_fs(double f_lo_hz, double f_hi_hz, double zeta, doubl
       best->tree_impulses = first;
     }
   }
-  const bool fast = best.has_value();
-  for (int n = std::max(2, first - 1); n <= std::min(8, first + 1) && !fast; ++n) {
+  const bool slsqp = !best || solver == BandSolver::kThorough;
+  for (int n = std::max(2, first - 1); n <= std::min(8, first + 1) && slsqp; ++n) {
     const ConstrainedProblem p =
         band_problem(static_cast<std::size_t>(n), grid(lo, hi, zeta, vtol, samples));
     std::optional<ConstrainedSolution> found;

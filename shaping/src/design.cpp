@@ -199,6 +199,17 @@ Expected<Shaper> design(Family family, const ShaperSpec& spec_in) {
   if (!spec.limits.empty() && !uses_peak(family))
     fail_input(kWhere, "limits apply to the negative families (negzv, negzvd, negei), not " +
                            std::string(to_string(family)));
+  if (spec.solver != BandSolver::kFast) {
+    if (family != Family::kSi && family != Family::kFs && spec.limits.empty())
+      fail_input(kWhere, std::string("solver = ") + band_solver_name(spec.solver) +
+                             " applies to si, fs and the negative families with limits (the "
+                             "families with a fast path and an SLSQP one), not " +
+                             std::string(to_string(family)) +
+                             (uses_peak(family) ? " without limits" : ""));
+    if (spec.fit)
+      fail_input(kWhere, std::string("solver = ") + band_solver_name(spec.solver) +
+                             " has no effect on a published fit (drop fit)");
+  }
   const double f = spec.mode.frequency_hz;
   const double z = spec.mode.zeta;
   require_positive(kWhere, "frequency_hz", f, "Hz");
@@ -307,9 +318,9 @@ Expected<Shaper> design(Family family, const ShaperSpec& spec_in) {
         out.sequence = negative_zv_undamped(f, spec.peak);
         break;
       }
-      auto solved = spec.limits.empty()
-                        ? solve_negative(kind, f, z, spec.peak, spec.vtol)
-                        : solve_negative_limited(kind, f, z, spec.peak, spec.vtol, spec.limits);
+      auto solved = spec.limits.empty() ? solve_negative(kind, f, z, spec.peak, spec.vtol)
+                                        : solve_negative_limited(kind, f, z, spec.peak, spec.vtol,
+                                                                 spec.limits, spec.solver);
       if (!solved)
         return no_solution(std::string(to_string(family)) + ": " + solved.error().reason);
       out.sequence = solved->sequence;
@@ -321,10 +332,12 @@ Expected<Shaper> design(Family family, const ShaperSpec& spec_in) {
     case Family::kFs:
     case Family::kLs: {
       auto solved = family == Family::kSi
-                        ? (spec.max_length_s ? solve_si_widest(f, z, spec.vtol, *spec.max_length_s)
-                                             : solve_si(f, z, spec.vtol, spec.insensitivity))
+                        ? (spec.max_length_s
+                               ? solve_si_widest(f, z, spec.vtol, *spec.max_length_s, spec.solver)
+                               : solve_si(f, z, spec.vtol, spec.insensitivity, spec.solver))
                     : family == Family::kFs
-                        ? solve_fs(spec.band_low_hz, spec.band_high_hz, z, spec.vtol, spec.samples)
+                        ? solve_fs(spec.band_low_hz, spec.band_high_hz, z, spec.vtol, spec.samples,
+                                   spec.solver)
                         : solve_ls(spec.band_low_hz, spec.band_high_hz, z, spec.grid_impulses,
                                    spec.duration_s, spec.samples);
       if (!solved)

@@ -472,12 +472,16 @@ Expected<NegativeSolution> solve_negative_limited(NegativeKind kind, double freq
     out->solver = by;
     return out;
   };
-  if (solver == BandSolver::kFast) {
+  std::optional<NegativeSolution> quick;  // the fast path's verified answer
+  if (solver != BandSolver::kSlsqp) {
     SquareState start;
     start.impulses = free->sequence.impulses();
     start.zero_ratios = free->zero_ratios;
     if (auto a = limited_active(p, c.limits, peak, frequency_hz, zeta, start))
-      if (auto out = verified(a->state, a->max_equation_error, "active-set")) return out;
+      if (auto out = verified(a->state, a->max_equation_error, "active-set")) {
+        if (solver == BandSolver::kFast) return out;
+        quick = std::move(*out);
+      }
   }
   // The problem is not convex: from the unlimited shaper SLSQP can stop in a longer local
   // optimum (negei P = 1, 7 Hz limit: +8.6% instead of the report's +6%). Starts with the
@@ -499,8 +503,12 @@ Expected<NegativeSolution> solve_negative_limited(NegativeKind kind, double freq
         best = std::move(*one);
       }
     }
-  if (!best) return no_solution("with the vibration limits: " + reason);
-  return verified(best->state, best->max_violation, "slsqp");
+  auto out = best ? verified(best->state, best->max_violation, "slsqp")
+                  : no_solution("with the vibration limits: " + reason);
+  // kThorough: the shorter of the two (the fast path's when they tie to 1e-12).
+  if (quick && (!out || quick->sequence.duration_s() <= out->sequence.duration_s() * (1 + 1e-12)))
+    return std::move(*quick);
+  return out;
 }
 
 Expected<NegativeSolution> solve_umzv(double frequency_hz, double zeta) {

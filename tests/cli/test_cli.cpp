@@ -6,6 +6,7 @@
 #include <fstream>
 #include <random>
 #include <string>
+#include <utility>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -323,6 +324,21 @@ TEST(Cli, BandAndLimitedDesignsEndToEnd) {
   EXPECT_DOUBLE_EQ(l["limits"][0]["frequency_hz"].get<double>(), 7.0);
   EXPECT_DOUBLE_EQ(l["limits"][0]["level"].get<double>(), 0.5);
   EXPECT_EQ(l["solver"], "active-set");  // the limited fast path answered (docs/shapers.md)
+  // --solver thorough: both solvers, the shorter kept. On this random negative ZV request
+  // (docs/shapers.md, seed 9 #7) SLSQP's shaper is a third shorter than the fast path's.
+  const std::string zv_limited =
+      "shaper design negzv --freq 1 --zeta 0.063805399021200179 --peak 2.2942334297052094 "
+      "--limit 6.2318836262428192:2.6798007647656665 --json --solver ";
+  const CliRun quick = quell(zv_limited + "fast");
+  const CliRun thorough = quell(zv_limited + "thorough");
+  ASSERT_EQ(quick.code, 0) << quick.err;
+  ASSERT_EQ(thorough.code, 0) << thorough.err;
+  const json fq = json::parse(quick.out), ft = json::parse(thorough.out);
+  EXPECT_EQ(fq["solver"], "active-set");
+  EXPECT_EQ(ft["solver"], "slsqp");
+  EXPECT_LT(ft["impulses"].back()["time_s"].get<double>(),
+            0.8 * fq["impulses"].back()["time_s"].get<double>());
+  for (const auto& c : ft["constraints"]) EXPECT_LE(c["residual"].get<double>(), 1e-9) << c["name"];
   const CliRun free = quell("shaper design negei --freq 1 --json");
   ASSERT_EQ(free.code, 0) << free.err;
   EXPECT_FALSE(json::parse(free.out).contains("solver"));  // the square solver only
@@ -382,6 +398,15 @@ TEST(Cli, BandAndLimitOptionsAreValidated) {
   const CliRun short_limit = quell("shaper design negzv --freq 1 --limit 7");
   EXPECT_EQ(short_limit.code, 2);
   EXPECT_THAT(short_limit.err, HasSubstr("FREQ_HZ:V"));
+  for (const auto& [args, text] :
+       {std::pair{"shaper design si --freq 1 --solver best",
+                  "solver = 'best' is not one of fast, slsqp, thorough"},
+        std::pair{"shaper design zv --freq 1 --solver slsqp", "solver = slsqp applies to si, fs"},
+        std::pair{"shaper design negzv --freq 1 --solver thorough", "negzv without limits"}}) {
+    const CliRun r = quell(args);
+    EXPECT_EQ(r.code, 2) << args;
+    EXPECT_THAT(r.err, HasSubstr(text)) << args;
+  }
   const CliRun wide = quell("shaper design si --freq 1 --insensitivity 2");
   EXPECT_EQ(wide.code, 2);
   EXPECT_THAT(wide.err, HasSubstr("insensitivity"));

@@ -293,7 +293,11 @@ TEST(NegativeLimitedFast, OneOrTwoLimitsAgainstSlsqp) {
     worst = std::max(worst, rel);
     if (rel > 1e-6) {
       ++longer;
-      longer_at += " " + std::to_string(k) + " (+" + std::to_string(100 * rel) + " %)";
+      longer_at += ' ';
+      longer_at += std::to_string(k);
+      longer_at += " (+";
+      longer_at += std::to_string(100 * rel);
+      longer_at += " %)";
     }
     if (rel < -1e-6) ++shorter;
   }
@@ -362,6 +366,68 @@ TEST(NegativeLimitedFast, TheEmptySetOfPartialSumsIsTried) {
       EXPECT_LE(a->sequence.duration_s(), b->sequence.duration_s() * (1 + 1e-6)) << where;
     }
   }
+}
+
+TEST(NegativeLimitedFast, ThoroughKeepsTheShorterOfBoth) {
+  // A random negative ZV request (seed 9 #7 of the docs' 150-request scans) where SLSQP, from
+  // one of its scaled starts, finds a shaper a third shorter than the fast path's local
+  // optimum: BandSolver::kThorough runs both and keeps it.
+  const double peak = 2.2942334297052094, zeta = 0.063805399021200179;
+  const std::vector<qs::ModeLimit> lim{{6.2318836262428192, 0.0, 2.6798007647656665}};
+  const auto solve = [&](qs::BandSolver s) {
+    return qs::solve_negative_limited(qs::NegativeKind::kZv, 1.0, zeta, peak, 0.05, lim, s);
+  };
+  const auto a = solve(qs::BandSolver::kFast), b = solve(qs::BandSolver::kSlsqp),
+             c = solve(qs::BandSolver::kThorough);
+  ASSERT_TRUE(a.has_value()) << a.error().reason;
+  ASSERT_TRUE(b.has_value()) << b.error().reason;
+  ASSERT_TRUE(c.has_value()) << c.error().reason;
+  expect_valid_limited(*c, qs::NegativeKind::kZv, 1.0, zeta, peak, 0.05, lim, "thorough");
+  EXPECT_NEAR(c->sequence.duration_s(),
+              std::min(a->sequence.duration_s(), b->sequence.duration_s()), 1e-12);
+  EXPECT_LT(c->sequence.duration_s(), 0.8 * a->sequence.duration_s());
+  EXPECT_EQ(c->solver, "slsqp");
+  // Where the fast path is the optimum, thorough returns its answer (a tie goes to it).
+  const std::vector<qs::ModeLimit> seven{{7.0, 0.0, 0.5}};
+  const auto d = qs::solve_negative_limited(qs::NegativeKind::kEi, 1.0, 0.0, 1.0, 0.05, seven,
+                                            qs::BandSolver::kThorough);
+  const auto e = qs::solve_negative_limited(qs::NegativeKind::kEi, 1.0, 0.0, 1.0, 0.05, seven);
+  ASSERT_TRUE(d.has_value()) << d.error().reason;
+  ASSERT_TRUE(e.has_value()) << e.error().reason;
+  EXPECT_EQ(d->solver, "active-set");
+  EXPECT_EQ(d->sequence.duration_s(), e->sequence.duration_s());
+  // SI and FS take the choice too: never longer than either solver alone.
+  for (const qs::BandSolver s : {qs::BandSolver::kFast, qs::BandSolver::kSlsqp}) {
+    const auto si = qs::solve_si(1.0, 0.1, 0.05, 0.5, s);
+    const auto si_t = qs::solve_si(1.0, 0.1, 0.05, 0.5, qs::BandSolver::kThorough);
+    const auto fs = qs::solve_fs(0.85, 1.15, 0.0, 0.05, 9, s);
+    const auto fs_t = qs::solve_fs(0.85, 1.15, 0.0, 0.05, 9, qs::BandSolver::kThorough);
+    ASSERT_TRUE(si && si_t && fs && fs_t);
+    EXPECT_LE(si_t->objective, si->objective * (1 + 1e-12)) << qs::band_solver_name(s);
+    EXPECT_LE(fs_t->objective, fs->objective * (1 + 1e-12)) << qs::band_solver_name(s);
+  }
+}
+
+TEST(BandSolverNames, RoundTripAndBadNames) {
+  for (const qs::BandSolver s :
+       {qs::BandSolver::kFast, qs::BandSolver::kSlsqp, qs::BandSolver::kThorough})
+    EXPECT_EQ(qs::parse_band_solver(qs::band_solver_name(s)), s);
+  EXPECT_THAT([] { (void)qs::parse_band_solver("best"); },
+              ::testing::ThrowsMessage<std::invalid_argument>(
+                  ::testing::HasSubstr("solver = 'best' is not one of fast, slsqp, thorough")));
+  qs::ShaperSpec spec;
+  spec.mode = {1.0, 0.0};
+  spec.solver = qs::BandSolver::kThorough;
+  EXPECT_THAT([&] { (void)qs::design(qs::Family::kZvd, spec); },
+              ::testing::ThrowsMessage<std::invalid_argument>(
+                  ::testing::HasSubstr("solver = thorough applies to si")));
+  EXPECT_THAT([&] { (void)qs::design(qs::Family::kNegEi, spec); },
+              ::testing::ThrowsMessage<std::invalid_argument>(
+                  ::testing::HasSubstr("negei without limits")));
+  spec.limits = {{7.0, 0.0, 0.5}};
+  const auto neg = qs::design(qs::Family::kNegEi, spec);
+  ASSERT_TRUE(neg.has_value()) << neg.error().reason;
+  EXPECT_EQ(neg->solver, "active-set");
 }
 
 TEST(FsFast, DesignReportsTheSolver) {

@@ -18,6 +18,7 @@
 
 #include <cstddef>
 #include <optional>
+#include <string_view>
 
 #include "quell/core/expected.hpp"
 #include "quell/shaping/impulse_sequence.hpp"
@@ -45,7 +46,15 @@ std::optional<ImpulseSequence> si_fit(double frequency_hz, double zeta, double v
 /// cross-check, and the benchmark's baseline). Both return shapers verified against the whole band.
 /// FS takes the same choice: kFast is the active set of samples (a vertex when as many bind as
 /// there are unknowns), kSlsqp SLSQP from several starts and impulse counts. (LS has one solver.)
-enum class BandSolver { kFast, kSlsqp };
+/// kThorough: both, the shorter verified shaper returned (the fast path's when they tie): for
+/// problems where either can settle at a longer local optimum than the other finds (the
+/// limited negative shapers, negative.hpp), at the cost of both.
+enum class BandSolver { kFast, kSlsqp, kThorough };
+
+/// "fast", "slsqp", "thorough".
+const char* band_solver_name(BandSolver solver);
+/// The solver named so (band_solver_name); throws std::invalid_argument for another name.
+BandSolver parse_band_solver(std::string_view name);
 
 struct BandShaper {
   ImpulseSequence sequence;
@@ -70,7 +79,7 @@ Expected<BandShaper> solve_si(double frequency_hz, double zeta, double vtol, dou
 /// band_low_hz / band_high_hz of the result are the band reached. No solution when even
 /// I = 1e-3 needs a longer shaper. When I = 1.5 fits, returns it (the widest SI designed).
 Expected<BandShaper> solve_si_widest(double frequency_hz, double zeta, double vtol,
-                                     double max_length_s);
+                                     double max_length_s, BandSolver solver = BandSolver::kFast);
 
 /// FS shaper over [f_lo_hz, f_hi_hz] with `samples` (>= 2) sample frequencies. Verified at
 /// every sample (V <= vtol), positive amplitudes, ordered times, whichever solver answered.

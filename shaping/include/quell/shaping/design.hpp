@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "quell/core/expected.hpp"
+#include "quell/shaping/band.hpp"
 #include "quell/shaping/constrained.hpp"
 #include "quell/shaping/impulse_sequence.hpp"
 
@@ -84,6 +85,9 @@ struct ShaperSpec {
   /// Negative families: vibration limits at further modes (report's 7 Hz example); the
   /// amplitudes are then solved too and no longer [P, -2P, ...].
   std::vector<ModeLimit> limits;
+  /// kSi, kFs and the negative families with limits: which solver (band.hpp BandSolver: the
+  /// active-set fast path with SLSQP as fallback, SLSQP only, or both with the shorter kept).
+  BandSolver solver = BandSolver::kFast;
   /// Return the report's published fit instead of the exact shaper: ei (Eq. 22), ei2 (Eq. 30,
   /// V = 0.05), negzv / negzvd / negei (Tables 1-4: P in {1, 2, 3}; negei V in {0.05, 0.1}),
   /// si (Eq. 36: V = 0.05, the two-impulse range of tree 32), two-mode direct zvd (Eq. 14).

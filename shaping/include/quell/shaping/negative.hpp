@@ -64,7 +64,10 @@ Expected<NegativeSolution> solve_negative(NegativeKind kind, double frequency_hz
 /// solver kFast: the active-set path first (solve_active_set on the family's equations, the
 /// violated limits at their level and the partial sums at +-P, rows leaving and joining by the
 /// multipliers' signs and the violations), SLSQP from several starts when it finds no verified
-/// shaper; kSlsqp: SLSQP only (the cross-check and the benchmark's baseline). Either answer is
+/// shaper; kSlsqp: SLSQP only (the cross-check and the benchmark's baseline); kThorough: both,
+/// the shorter kept (each is a local method on a non-convex problem, and over 600 random
+/// requests the fast path's answer was longer than SLSQP's in 33, at worst twice as long;
+/// SLSQP's longer in 10; docs/shapers.md). Either answer is
 /// verified: the family's equations to 1e-9, every limit, partial sums in [-P, P], ordered
 /// times. Throws std::invalid_argument for bad input (a limit frequency not > 0, level not > 0
 /// (levels above 1 allow more than the unshaped vibration), a limit at the modelling
