@@ -266,6 +266,9 @@ void BM_Design_NegEi_Limited(benchmark::State& s) {
 void BM_Design_NegEi_Limited_Slsqp(benchmark::State& s) {
   negative_limited_grid(s, true, quell::shaping::BandSolver::kSlsqp);
 }
+void BM_Design_NegEi_Limited_Thorough(benchmark::State& s) {
+  negative_limited_grid(s, true, quell::shaping::BandSolver::kThorough);
+}
 void BM_Design_NegEi_Unlimited(benchmark::State& s) {
   negative_limited_grid(s, false, quell::shaping::BandSolver::kFast);
 }
@@ -323,6 +326,7 @@ BENCHMARK(BM_Ls_Qp)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Ls_Slsqp)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Design_NegEi_Limited)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_Design_NegEi_Limited_Slsqp)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_Design_NegEi_Limited_Thorough)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_Design_NegEi_Unlimited)->Unit(benchmark::kMillisecond);
 
 const bool r1 =
@@ -346,6 +350,9 @@ const bool r8 = quell::bench::register_ratio(
 const bool r9 = quell::bench::register_ratio(
     {"BM_Design_NegEi_Limited/iterations:3", "BM_Design_NegEi_Limited_Slsqp/iterations:1",
      "limited negative EI: active set (SLSQP fallback) vs SLSQP only, same problems"});
+const bool r10 = quell::bench::register_ratio(
+    {"BM_Design_NegEi_Limited_Thorough/iterations:1", "BM_Design_NegEi_Limited/iterations:3",
+     "limited negative EI: both solvers, the shorter kept (--solver thorough) vs the fast path"});
 const bool r6 = quell::bench::register_ratio(
     {"BM_Ls_Qp", "BM_Ls_Slsqp", "ls grid: exact active-set QP vs SLSQP on the same problems"});
 const bool r3 =
