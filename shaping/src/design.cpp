@@ -413,6 +413,10 @@ Expected<Shaper> design(Family family, const std::vector<Mode>& modes, MultiMode
     if (family != Family::kZv && family != Family::kZvd)
       fail_input(kWhere, "multi = direct applies to families zv and zvd, not " +
                              std::string(to_string(family)));
+    if (spec.solver != BandSolver::kFast)
+      fail_input(kWhere, std::string("solver = ") + band_solver_name(spec.solver) +
+                             " applies to si, fs and the negative families with limits, not to "
+                             "multi = direct (one solver)");
     if (spec.fit) {
       if (family != Family::kZvd || modes.size() != 2)
         return no_solution(std::string(to_string(family)) + " direct, " +

@@ -402,7 +402,9 @@ TEST(Cli, BandAndLimitOptionsAreValidated) {
        {std::pair{"shaper design si --freq 1 --solver best",
                   "solver = 'best' is not one of fast, slsqp, thorough"},
         std::pair{"shaper design zv --freq 1 --solver slsqp", "solver = slsqp applies to si, fs"},
-        std::pair{"shaper design negzv --freq 1 --solver thorough", "negzv without limits"}}) {
+        std::pair{"shaper design negzv --freq 1 --solver thorough", "negzv without limits"},
+        std::pair{"shaper design zvd --freq 1 --freq 2 --multi direct --solver slsqp",
+                  "not to multi = direct"}}) {
     const CliRun r = quell(args);
     EXPECT_EQ(r.code, 2) << args;
     EXPECT_THAT(r.err, HasSubstr(text)) << args;
