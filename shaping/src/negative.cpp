@@ -171,9 +171,9 @@ std::optional<ActiveSetSolution> limited_active_from(const SquareProblem& family
     // Every subset is tried and the shortest kept: a failing one is not worth a second solver
     // (with it the bench grid took 11 % more row evaluations, and no design changed).
     p.newton_after_descent = false;
-    // Newton that crawls gives up too (the bench grid: 29 % fewer instructions; no answer
-    // changed there or over 300 random requests; quitting after one crawling KKT step lost the
-    // report's 7 Hz example).
+    // Newton that crawls gives up too (the bench grid: 29 % fewer instructions, its lengths
+    // unchanged, as over 600 random requests but one, which fell to SLSQP and got a shorter
+    // shaper; quitting after one crawling KKT step lost the report's 7 Hz example).
     p.quit_when_crawling = true;
     auto sol = solve_active_set(p, frequency_hz, zeta, state);
     if (!sol) return std::nullopt;
