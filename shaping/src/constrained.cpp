@@ -444,6 +444,13 @@ Expected<ConstrainedSolution> solve_constrained(const ConstrainedProblem& proble
 
 namespace {
 
+// A crawling Newton step: the line search cut it to `lambda` <= 1/8 and it lowered |g| from
+// `before` to `after` by under 10 %. The restore and vertex Newton give up after two in a row
+// (newton_off_rows = false, quit_when_crawling).
+bool crawled(double lambda, double before, double after) {
+  return lambda <= 0.125 && after > 0.9 * before;
+}
+
 // The rows of an active-set problem: g (k) and its Jacobian (k x m) at x.
 struct ActiveRows {
   const ActiveSetProblem* p = nullptr;
@@ -640,7 +647,7 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
       x += lambda * step;
       g = gp;
       jac = jp;
-      crawling = lambda <= 0.125 && g.norm() > 0.9 * norm0 ? crawling + 1 : 0;
+      crawling = crawled(lambda, norm0, g.norm()) ? crawling + 1 : 0;
       if (!problem.newton_off_rows && crawling >= 2) break;
     }
     mu = least_squares_multipliers(jac, grad_f);
@@ -890,7 +897,7 @@ Expected<ActiveSetSolution> solve_active_set(const ActiveSetProblem& problem, do
     if (lambda == 0.0) break;
     x += lambda * step;
     ++sol.iterations;
-    crawling = lambda <= 0.125 && gp.norm() > 0.9 * norm0 ? crawling + 1 : 0;
+    crawling = crawled(lambda, norm0, gp.norm()) ? crawling + 1 : 0;
     if (problem.quit_when_crawling && crawling >= 2) break;
   }
   sol.max_equation_error = g.lpNorm<Eigen::Infinity>();
