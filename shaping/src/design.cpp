@@ -128,6 +128,16 @@ std::vector<ConstraintCheck> checks_for(const Shaper& s, int humps) {
   return out;
 }
 
+// A solver choice (ShaperSpec::solver other than kFast) where there is one solver: `where_not`
+// names the request ("not zv", "not to multi = direct ...").
+[[noreturn]] void refuse_solver(const char* where, BandSolver solver,
+                                const std::string& where_not) {
+  fail_input(where, std::string("solver = ") + band_solver_name(solver) +
+                        " applies to si, fs and the negative families with limits (the families "
+                        "with a fast path and an SLSQP one), " +
+                        where_not);
+}
+
 }  // namespace
 
 std::string_view to_string(Family family) {
@@ -201,11 +211,9 @@ Expected<Shaper> design(Family family, const ShaperSpec& spec_in) {
                            std::string(to_string(family)));
   if (spec.solver != BandSolver::kFast) {
     if (family != Family::kSi && family != Family::kFs && spec.limits.empty())
-      fail_input(kWhere, std::string("solver = ") + band_solver_name(spec.solver) +
-                             " applies to si, fs and the negative families with limits (the "
-                             "families with a fast path and an SLSQP one), not " +
-                             std::string(to_string(family)) +
-                             (uses_peak(family) ? " without limits" : ""));
+      refuse_solver(
+          kWhere, spec.solver,
+          "not " + std::string(to_string(family)) + (uses_peak(family) ? " without limits" : ""));
     if (spec.fit)
       fail_input(kWhere, std::string("solver = ") + band_solver_name(spec.solver) +
                              " has no effect on a published fit (drop fit)");
@@ -414,9 +422,7 @@ Expected<Shaper> design(Family family, const std::vector<Mode>& modes, MultiMode
       fail_input(kWhere, "multi = direct applies to families zv and zvd, not " +
                              std::string(to_string(family)));
     if (spec.solver != BandSolver::kFast)
-      fail_input(kWhere, std::string("solver = ") + band_solver_name(spec.solver) +
-                             " applies to si, fs and the negative families with limits, not to "
-                             "multi = direct (one solver)");
+      refuse_solver(kWhere, spec.solver, "not to multi = direct (one solver)");
     if (spec.fit) {
       if (family != Family::kZvd || modes.size() != 2)
         return no_solution(std::string(to_string(family)) + " direct, " +

@@ -397,12 +397,13 @@ TEST(NegativeLimitedFast, ThoroughKeepsTheShorterOfBoth) {
   EXPECT_EQ(d->solver, "active-set");
   EXPECT_EQ(d->sequence.duration_s(), e->sequence.duration_s());
   // SI and FS take the choice too: never longer than either solver alone.
+  const auto si_t = qs::solve_si(1.0, 0.1, 0.05, 0.5, qs::BandSolver::kThorough);
+  const auto fs_t = qs::solve_fs(0.85, 1.15, 0.0, 0.05, 9, qs::BandSolver::kThorough);
+  ASSERT_TRUE(si_t && fs_t);
   for (const qs::BandSolver s : {qs::BandSolver::kFast, qs::BandSolver::kSlsqp}) {
     const auto si = qs::solve_si(1.0, 0.1, 0.05, 0.5, s);
-    const auto si_t = qs::solve_si(1.0, 0.1, 0.05, 0.5, qs::BandSolver::kThorough);
     const auto fs = qs::solve_fs(0.85, 1.15, 0.0, 0.05, 9, s);
-    const auto fs_t = qs::solve_fs(0.85, 1.15, 0.0, 0.05, 9, qs::BandSolver::kThorough);
-    ASSERT_TRUE(si && si_t && fs && fs_t);
+    ASSERT_TRUE(si && fs);
     EXPECT_LE(si_t->objective, si->objective * (1 + 1e-12)) << qs::band_solver_name(s);
     EXPECT_LE(fs_t->objective, fs->objective * (1 + 1e-12)) << qs::band_solver_name(s);
   }
