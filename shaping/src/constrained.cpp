@@ -599,6 +599,7 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
   check_free_amplitude_problem(kWhere, frequency_hz, zeta, eqp, problem.watch, "watch");
   check_partial_sums(kWhere, problem);
   require_in_range(kWhere, "max_iterations", problem.max_iterations, 1, true, 1000, true);
+  require_in_range(kWhere, "restore_steps", problem.restore_steps, 0, true, 1000, true);
 
   ActiveRows ar = rows_of(problem, zeta);
   const auto m = static_cast<Eigen::Index>(ar.m);
@@ -653,10 +654,10 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
     mu = least_squares_multipliers(jac, grad_f);
     return g.allFinite() && mu.allFinite();
   };
-  // At most 20 steps here: far from the manifold the steps crawl (|g| falling by a few per
-  // cent), and KKT Newton gets there faster than more of them would. (12 lost one bench-grid
-  // SI design, 8 three of an off-grid scan of 354 SI and FS designs.)
-  if (!restore(std::min(problem.max_iterations, 20)))
+  // At most 20 steps here (restore_steps): far from the manifold the steps crawl (|g| falling
+  // by a few per cent), and KKT Newton gets there faster than more of them would. (12 lost one
+  // bench-grid SI design, 8 three of an off-grid scan of 354 SI and FS designs.)
+  if (!restore(std::min(problem.max_iterations, problem.restore_steps)))
     return no_solution("the constraints are not finite or singular at the start");
   const Eigen::VectorXd restored = x, restored_mu = mu, restored_g = g;
   const RowMatrix restored_jac = jac;

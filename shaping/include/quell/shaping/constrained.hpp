@@ -106,6 +106,11 @@ struct ActiveSetProblem {
   /// steps in a row that lower its residual by under 10 %. For callers that try many row sets
   /// and keep the best, where a set reached only by crawling costs most and rarely wins.
   bool quit_when_crawling = false;
+  /// Most minimum-norm Newton steps of the first restore onto the rows (at most
+  /// max_iterations). A start already near a KKT point (a warm start) does better in KKT
+  /// Newton, which walks onto the rows and to stationarity at once, than in a restore that
+  /// crawls onto curved rows first.
+  int restore_steps = 20;
   int max_iterations = 40;
 };
 
