@@ -3,8 +3,14 @@ quell_add_module(shaping
           src/design.cpp src/apply.cpp
           src/constrained.cpp
           src/band.cpp
+          src/si_table.cpp
           src/cap.cpp
           src/digital.cpp
           src/streaming.cpp
   DEPENDS quell::core
   PRIVATE_DEPENDS Eigen3::Eigen NLopt::nlopt)
+
+# The SI warm-start table's generator (scripts/make-si-table.sh): built with the library so it
+# cannot fall out of step with it.
+add_executable(quell_make_si_table tools/make_si_table.cpp)
+target_link_libraries(quell_make_si_table PRIVATE quell::shaping)

@@ -16,6 +16,7 @@
 #include "quell/shaping/analysis.hpp"
 #include "quell/shaping/closed_form.hpp"
 #include "quell/shaping/constrained.hpp"
+#include "quell/shaping/si_table.hpp"
 
 namespace quell::shaping {
 
@@ -376,14 +377,19 @@ std::optional<SquareState> without_vanishing(const SquareState& st) {
 // does: the row whose multiplier pulls the wrong way (mu < 0: the hump or edge would rather
 // sit below vtol) leaves; a maximum of the curve above vtol that no row holds joins. Empty
 // when it does not settle on a verified shaper (positive amplitudes, ordered times, the whole
-// band within vtol); the caller then falls back to SLSQP.
+// band within vtol); the caller then falls back to SLSQP. `given`: the start's humps (a warm
+// start's, si_table.hpp) instead of the guess from its curve. `record`: on success, the set
+// settled on (at 1 Hz).
 std::optional<BandShaper> si_active_from(std::size_t n, double f_m, double zeta, double vtol,
                                          double lo, double hi, SquareState state, bool low_edge,
-                                         bool high_edge) {
+                                         bool high_edge, const std::vector<double>* given = nullptr,
+                                         SiActiveSet* record = nullptr) {
   constexpr double kSlack = 1e-11;
   // The start's humps: a guess (interior local maxima of 41 samples; the solver places them).
   std::vector<double> humps;
-  {
+  if (given != nullptr) {
+    humps = *given;
+  } else {
     const std::vector<SensitivityPoint> c =
         sensitivity_curve(sequence_of(state), zeta, lo * f_m, hi * f_m, 41);
     for (std::size_t k = 1; k + 1 < c.size(); ++k)
@@ -436,7 +442,13 @@ std::optional<BandShaper> si_active_from(std::size_t n, double f_m, double zeta,
     // from there spent 300-2000 evaluations before failing. The next set is tried instead.
     // (Also skipping KKT Newton after a stalled descent here lost 2 of the 300 off-grid
     // designs to SLSQP.)
-    p.newton_off_rows = !(round == 0 && low_edge && high_edge && humps.size() == 1);
+    p.newton_off_rows =
+        given != nullptr || !(round == 0 && low_edge && high_edge && humps.size() == 1);
+    // From a warm start KKT Newton at once: the interpolated start is near the KKT point but
+    // off the rows, and the restore crawled onto them (I 0.8 / zeta 0 / V 0.05: 78 row
+    // evaluations and still off, against 8 for KKT Newton; the bench grid's median design
+    // 806k -> 600k instructions with no restore, 650k with 3 steps).
+    if (given != nullptr && round == 0) p.restore_steps = 0;
     // As many rows as unknowns is a vertex (solve_active_set: Newton on the rows); the
     // (n - 1)-impulse sets below reach it (two impulses, both edges).
     if (equation_count(p.equalities) + p.at_level.size() > unknown_count(p.equalities))
@@ -537,6 +549,14 @@ std::optional<BandShaper> si_active_from(std::size_t n, double f_m, double zeta,
       out.objective = seq.duration_s();
       out.exchange_rounds = round + 1;
       out.active_set = true;
+      if (record != nullptr) {
+        record->impulses = state.impulses;
+        for (Impulse& i : record->impulses) i.time_s *= f_m;
+        record->humps = humps;
+        std::sort(record->humps.begin(), record->humps.end());
+        record->low_edge = low_edge;
+        record->high_edge = high_edge;
+      }
       return out;
     }
     const BandPeak peak = band_peak(seq, zeta, lo * f_m, hi * f_m, 201);
@@ -569,7 +589,7 @@ std::optional<BandShaper> si_active_from(std::size_t n, double f_m, double zeta,
 // with an impulse split, rescued none of the bench grid's failures and only made them
 // dearer.) Each failed attempt costs a KKT Newton run (0.1-1 ms), far less than SLSQP.
 std::optional<BandShaper> si_active(std::size_t n, double f_m, double zeta, double vtol, double lo,
-                                    double hi, WidestBands& bands) {
+                                    double hi, WidestBands& bands, SiActiveSet* record) {
   // Narrow bands (narrow_band) try the spread start first, the shape of the optimum when no
   // hump is active, which the stretched widest shaper (built around humps) is far from; other
   // bands try it last.
@@ -593,7 +613,9 @@ std::optional<BandShaper> si_active(std::size_t n, double f_m, double zeta, doub
     if (l != low || h != high) attempts.push_back({&st, l, h});
   if (!narrow) attempts.push_back({&equal, true, true});
   for (const Attempt& a : attempts)
-    if (auto r = si_active_from(n, f_m, zeta, vtol, lo, hi, *a.start, a.low, a.high)) return r;
+    if (auto r =
+            si_active_from(n, f_m, zeta, vtol, lo, hi, *a.start, a.low, a.high, nullptr, record))
+      return r;
   return std::nullopt;
 }
 
@@ -747,36 +769,84 @@ BandSolver parse_band_solver(std::string_view name) {
              "solver = '" + std::string(name) + "' is not one of fast, slsqp, thorough");
 }
 
+namespace {
+
+// The SI checks of solve_si and si_fast_active_set.
+void check_si(const char* where, double zeta, double vtol, double insensitivity) {
+  require_damping(where, "zeta", zeta);
+  require_in_range(where, "vtol", vtol, 0.0, false, 0.25, true);
+  require_in_range(where, "insensitivity", insensitivity, 0.0, false, 1.5, true);
+}
+
+// The first impulse count tried: the report's tree (Eq. 32), which holds for V = 0.05 and
+// gives 4 for every I beyond three impulses; the EI-count rule extends it (and is the rule
+// for other V).
+int si_first_count(double insensitivity, double zeta, double vtol, WidestBands& bands) {
+  const int tree = si_tree_impulses(insensitivity, zeta);
+  return vtol == 0.05 && tree < 4 ? tree : impulse_rule(insensitivity, bands);
+}
+
+// The SI fast path from its cold starts: the first impulse count of the SLSQP path, then one
+// fewer. The count rule reads the widest undamped multi-hump EI, and the optimum of wide or
+// damped bands often has one impulse less (SLSQP's answers there carry an impulse of zero
+// amplitude, or two at one time); from the rule's count the active-set descent finds no set
+// that settles (20 of the 330 scan designs, the bench grid's last SLSQP one among them).
+// Instead of also trying one more impulse, the multipliers show that none would help
+// (no_impulse_helps), which also holds an answer with fewer impulses to the optimum of any
+// count.
+std::optional<BandShaper> si_fast_cold(double f_m, double zeta, double vtol, double lo, double hi,
+                                       int first, WidestBands& bands, SiActiveSet* record) {
+  for (int n = first; n >= std::max(2, first - 1); --n)
+    if (auto r = si_active(static_cast<std::size_t>(n), f_m, zeta, vtol, lo, hi, bands, record))
+      return r;
+  return std::nullopt;
+}
+
+// The SI fast path from the table's warm start (si_table.hpp), when the table has one here:
+// the same active-set solve and checks as from the cold starts.
+std::optional<BandShaper> si_fast_warm(double f_m, double zeta, double vtol, double insensitivity,
+                                       double lo, double hi) {
+  std::optional<SiActiveSet> w = si_table_start(zeta, vtol, insensitivity);
+  if (!w) return std::nullopt;
+  SquareState st;
+  st.impulses = std::move(w->impulses);
+  for (Impulse& i : st.impulses) i.time_s /= f_m;
+  const std::size_t n = st.impulses.size();
+  auto r = si_active_from(n, f_m, zeta, vtol, lo, hi, std::move(st), w->low_edge, w->high_edge,
+                          &w->humps);
+  if (r) r->warm_start = true;
+  return r;
+}
+
+}  // namespace
+
+std::optional<SiActiveSet> si_fast_active_set(double zeta, double vtol, double insensitivity) {
+  check_si("shaping::si_fast_active_set", zeta, vtol, insensitivity);
+  WidestBands bands(vtol, true);
+  const int first = si_first_count(insensitivity, zeta, vtol, bands);
+  SiActiveSet record;
+  if (!si_fast_cold(1.0, zeta, vtol, 1.0 - insensitivity / 2, 1.0 + insensitivity / 2, first, bands,
+                    &record))
+    return std::nullopt;
+  return record;
+}
+
 Expected<BandShaper> solve_si(double frequency_hz, double zeta, double vtol, double insensitivity,
                               BandSolver solver) {
   constexpr const char* kWhere = "shaping::solve_si";
   require_positive(kWhere, "frequency_hz", frequency_hz, "Hz");
-  require_damping(kWhere, "zeta", zeta);
-  require_in_range(kWhere, "vtol", vtol, 0.0, false, 0.25, true);
-  require_in_range(kWhere, "insensitivity", insensitivity, 0.0, false, 1.5, true);
+  check_si(kWhere, zeta, vtol, insensitivity);
   const double lo = 1.0 - insensitivity / 2, hi = 1.0 + insensitivity / 2;
-  // The report's tree holds for V = 0.05 and gives 4 for every I beyond three impulses; the
-  // EI-count rule extends it (and is the rule for other V).
-  const int tree = si_tree_impulses(insensitivity, zeta);
   WidestBands bands(vtol, true), slsqp_bands(vtol, false);
-  const int first = vtol == 0.05 && tree < 4 ? tree : impulse_rule(insensitivity, bands);
+  const int first = si_first_count(insensitivity, zeta, vtol, bands);
   std::optional<BandShaper> best;
   std::string reasons;
   if (solver != BandSolver::kSlsqp) {
-    // The first impulse count of the SLSQP path below, then one fewer: the count rule reads
-    // the widest undamped multi-hump EI, and the optimum of wide or damped bands often has
-    // one impulse less (SLSQP's answers there carry an impulse of zero amplitude, or two at
-    // one time); from the rule's count the active-set descent finds no set that settles (20
-    // of the 330 scan designs, the bench grid's last SLSQP one among them). Instead of also
-    // trying one more impulse, the multipliers show that none would help (no_impulse_helps),
-    // which also holds an answer with fewer impulses to the optimum of any count. When the
-    // fast path finds nothing verified the whole design goes to SLSQP.
-    for (int n = first; n >= std::max(2, first - 1) && !best; --n)
-      if (auto r =
-              si_active(static_cast<std::size_t>(n), frequency_hz, zeta, vtol, lo, hi, bands)) {
-        best = std::move(*r);
-        best->tree_impulses = first;
-      }
+    // From the table's warm start, else from the cold starts; when neither finds a verified
+    // shaper the whole design goes to SLSQP.
+    best = si_fast_warm(frequency_hz, zeta, vtol, insensitivity, lo, hi);
+    if (!best) best = si_fast_cold(frequency_hz, zeta, vtol, lo, hi, first, bands, nullptr);
+    if (best) best->tree_impulses = first;
   }
   const bool slsqp = !best || solver == BandSolver::kThorough;
   std::optional<BandShaper> found;  // SLSQP's

@@ -66,6 +66,9 @@ struct BandShaper {
   int exchange_rounds = 0;    ///< SI: rounds until the band held
   /// SI, FS: true when the active-set KKT Newton found the shaper, false when SLSQP did.
   bool active_set = false;
+  /// SI: true when the active-set solve settled from the warm-start table (si_table.hpp),
+  /// false when from the cold starts or by SLSQP.
+  bool warm_start = false;
 };
 
 /// SI shaper. insensitivity in (0, 1.5], vtol in (0, 0.25]. No solution when no impulse

@@ -1,0 +1,165 @@
+// The SI warm-start table (si_table.hpp): that it is what the solver gives at its nodes, that
+// its interpolated starts give the cold path's answers, and that it is used.
+
+#include <cmath>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <tuple>
+
+#include <gtest/gtest.h>
+
+#include "quell/shaping/analysis.hpp"
+#include "quell/shaping/band.hpp"
+#include "quell/shaping/constrained.hpp"
+#include "quell/shaping/si_table.hpp"
+
+namespace qs = quell::shaping;
+
+namespace {
+
+std::string at(double I, double z, double v) {
+  std::string s = "I ";
+  s += std::to_string(I);
+  s += " zeta ";
+  s += std::to_string(z);
+  s += " vtol ";
+  s += std::to_string(v);
+  return s;
+}
+
+// The length (s) of the SI solve_si gave before the table: the cold fast path's, else
+// SLSQP's; negative when neither answers.
+double cold_length(double f, double z, double v, double I) {
+  if (auto c = qs::si_fast_active_set(z, v, I)) return c->impulses.back().time_s / f;
+  auto s = qs::solve_si(f, z, v, I, qs::BandSolver::kSlsqp);
+  return s ? s->objective : -1.0;
+}
+
+}  // namespace
+
+TEST(SiTable, EveryNodeIsTheColdFastPath) {
+  // The table is generated from the solver (scripts/make-si-table.sh); a change to the SI fast
+  // path that moves any node's answer must regenerate it.
+  const qs::SiTableAxes ax = qs::si_table_axes();
+  ASSERT_EQ(ax.insensitivity.size() * ax.vtol.size() * ax.zeta.size(), 2960U);
+  int answered = 0, mismatched = 0;
+  for (std::size_t z = 0; z < ax.zeta.size(); ++z)
+    for (std::size_t v = 0; v < ax.vtol.size(); ++v)
+      for (std::size_t i = 0; i < ax.insensitivity.size(); ++i) {
+        const std::string where = at(ax.insensitivity[i], ax.zeta[z], ax.vtol[v]);
+        const auto cold = qs::si_fast_active_set(ax.zeta[z], ax.vtol[v], ax.insensitivity[i]);
+        const auto node = qs::si_table_node(i, v, z);
+        bool same = cold.has_value() == node.has_value();
+        if (same && cold) {
+          ++answered;
+          same = cold->impulses.size() == node->impulses.size() &&
+                 cold->humps.size() == node->humps.size() &&
+                 cold->low_edge == node->low_edge && cold->high_edge == node->high_edge;
+          for (std::size_t k = 0; same && k < cold->impulses.size(); ++k)
+            same = std::abs(cold->impulses[k].time_s - node->impulses[k].time_s) < 1e-9 &&
+                   std::abs(cold->impulses[k].amplitude - node->impulses[k].amplitude) < 1e-9;
+          for (std::size_t k = 0; same && k < cold->humps.size(); ++k)
+            same = std::abs(cold->humps[k] - node->humps[k]) < 1e-9;
+        }
+        if (!same && ++mismatched <= 5) {
+          ADD_FAILURE() << where << ": the table's node differs from the solver's answer; run "
+                        << "scripts/make-si-table.sh";
+        }
+      }
+  EXPECT_EQ(mismatched, 0);
+  // 2019 of the 2960 nodes at generation; the rest go to SLSQP or have no solution.
+  EXPECT_EQ(answered, 2019);
+}
+
+TEST(SiTable, StartAtANodeIsThatNode) {
+  const qs::SiTableAxes ax = qs::si_table_axes();
+  for (const auto& [i, v, z] : {std::tuple{std::size_t{3}, std::size_t{6}, std::size_t{1}},
+                                std::tuple{std::size_t{12}, std::size_t{4}, std::size_t{0}},
+                                std::tuple{std::size_t{20}, std::size_t{8}, std::size_t{2}}}) {
+    const auto node = qs::si_table_node(i, v, z);
+    ASSERT_TRUE(node.has_value()) << i << " " << v << " " << z;
+    const auto s = qs::si_table_start(ax.zeta[z], ax.vtol[v], ax.insensitivity[i]);
+    ASSERT_TRUE(s.has_value());
+    ASSERT_EQ(s->impulses.size(), node->impulses.size());
+    for (std::size_t k = 0; k < s->impulses.size(); ++k) {
+      EXPECT_NEAR(s->impulses[k].time_s, node->impulses[k].time_s, 1e-12);
+      EXPECT_NEAR(s->impulses[k].amplitude, node->impulses[k].amplitude, 1e-12);
+    }
+    EXPECT_EQ(s->humps.size(), node->humps.size());
+  }
+}
+
+TEST(SiTable, NoStartOutsideTheGrid) {
+  const qs::SiTableAxes ax = qs::si_table_axes();
+  EXPECT_FALSE(qs::si_table_start(0.0, 0.05, 0.5 * ax.insensitivity.front()).has_value());
+  EXPECT_FALSE(qs::si_table_start(0.0, 0.05, ax.insensitivity.back() + 0.01).has_value());
+  EXPECT_FALSE(qs::si_table_start(0.0, 0.5 * ax.vtol.front(), 0.3).has_value());
+  EXPECT_FALSE(qs::si_table_start(ax.zeta.back() + 0.01, 0.05, 0.3).has_value());
+  EXPECT_TRUE(qs::si_table_start(0.05, 0.05, 0.3).has_value());
+  EXPECT_THROW((void)qs::si_table_node(ax.insensitivity.size(), 0, 0), std::out_of_range);
+  EXPECT_THROW((void)qs::si_fast_active_set(0.0, 0.3, 0.3), std::invalid_argument);
+  EXPECT_THROW((void)qs::si_fast_active_set(-0.1, 0.05, 0.3), std::invalid_argument);
+  EXPECT_THROW((void)qs::si_fast_active_set(0.0, 0.05, 2.0), std::invalid_argument);
+}
+
+TEST(SiTable, WarmStartsGiveTheColdAnswersOnSeededRequests) {
+  // Random requests over the table's range at random frequencies: solve_si (table first)
+  // against what it gave without the table (cold fast path, else SLSQP). At generation, over
+  // 1100 other requests (seeds 1-3), every length was equal (|difference| < 1e-9 relative), and
+  // in 3 the table path found a verified shaper where neither other path did. Here both answer
+  // 114 of the 120 and the warm start settles in 82.
+  const unsigned seed = 20261222;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> freq(0.3, 30.0), width(0.03, 1.47),
+      log_level(std::log(0.0101), std::log(0.25)), damping(0.0, 0.28);
+  constexpr int kCases = 120;
+  int warm = 0, both = 0;
+  for (int k = 0; k < kCases; ++k) {
+    const double f = freq(rng), I = width(rng), v = std::exp(log_level(rng)), z = damping(rng);
+    const std::string where = "seed " + std::to_string(seed) + " case " + std::to_string(k) +
+                              ": f " + std::to_string(f) + " " + at(I, z, v);
+    const auto a = qs::solve_si(f, z, v, I);
+    const double ref = cold_length(f, z, v, I);
+    if (!a) {
+      EXPECT_LT(ref, 0.0) << where << ": the cold path answers, the table path not";
+      continue;
+    }
+    warm += a->warm_start ? 1 : 0;
+    // Every answer holds the whole band.
+    const qs::BandPeak peak = qs::band_peak(a->sequence, z, (1 - I / 2) * f, (1 + I / 2) * f);
+    EXPECT_LE(peak.residual, v + 1e-9) << where;
+    EXPECT_NEAR(a->sequence.gain(), 1.0, 1e-12) << where;
+    if (ref < 0.0) continue;
+    ++both;
+    EXPECT_NEAR(a->objective, ref, 1e-9 * ref) << where << (a->warm_start ? " (warm)" : "");
+  }
+  EXPECT_GE(both, 100);
+  EXPECT_GE(warm, 80) << "the warm start settled in " << warm << " of " << kCases;
+}
+
+TEST(SiTable, BenchGridSettlesFromTheTable) {
+  // bench/bench_design.cpp's BM_Design_Si grid: no point of it is a node except zeta = 0. The
+  // warm start settled in 27 of the 30 at generation (I 0.05 at V 0.03 did not: the cold path
+  // answers those three); fewer means the table or its use went wrong.
+  int warm = 0;
+  for (const double I : {0.05, 0.2, 0.3, 0.5, 0.8})
+    for (const double z : {0.0, 0.05, 0.1})
+      for (const double v : {0.03, 0.05}) {
+        const auto a = qs::solve_si(1.0, z, v, I);
+        ASSERT_TRUE(a.has_value()) << at(I, z, v);
+        EXPECT_TRUE(a->active_set) << at(I, z, v);
+        warm += a->warm_start ? 1 : 0;
+      }
+  EXPECT_GE(warm, 27);
+}
+
+TEST(SiTable, RestoreStepsAreValidated) {
+  qs::ActiveSetProblem p;
+  p.equalities.impulses = 3;  // 3 rows, 5 unknowns: the minimum-length solver
+  p.equalities.at_model = qs::ModelCondition::kZero;
+  p.restore_steps = -1;
+  qs::SquareState st;
+  st.impulses = {{0.0, 0.25}, {0.5, 0.5}, {1.0, 0.25}};
+  EXPECT_THROW((void)qs::solve_active_set(p, 1.0, 0.0, st), std::invalid_argument);
+}
