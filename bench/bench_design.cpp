@@ -14,6 +14,7 @@
 #include "quell/shaping/hump_ei.hpp"
 #include "quell/shaping/multi_mode.hpp"
 #include "quell/shaping/negative.hpp"
+#include "quell/shaping/si_table.hpp"
 #include "ratio.hpp"
 
 namespace {
@@ -208,6 +209,22 @@ void BM_Design_Si(benchmark::State& s) {
 void BM_Design_Si_Slsqp(benchmark::State& s) {
   si_grid(s, quell::shaping::BandSolver::kSlsqp);
 }
+// The same grid by the fast path from its cold starts only (si_fast_active_set: no warm-start
+// table, no SLSQP fallback; it answers all 30): the baseline of the table's warm starts.
+void BM_Design_Si_ColdStart(benchmark::State& s) {
+  int fast = 0;
+  std::vector<Case> c;
+  for (double I : {0.05, 0.2, 0.3, 0.5, 0.8})
+    for (double z : {0.0, 0.05, 0.1})
+      for (double v : {0.03, 0.05})
+        c.push_back([=, &fast] {
+          const bool ok = quell::shaping::si_fast_active_set(z, v, I).has_value();
+          fast += ok ? 1 : 0;
+          return ok;
+        });
+  run_grid(s, c);
+  set_fast_share(s, fast, 30);
+}
 // "fast_share": the fraction of the 6 designs the active-set path answered (per iteration).
 void fs_grid(benchmark::State& s, quell::shaping::BandSolver solver) {
   int fast = 0;
@@ -317,6 +334,7 @@ BENCHMARK(BM_Design_ThreeModeZvdDirect)->Unit(benchmark::kMillisecond);
 // Each case's time is its best over the iterations; three give a stable per-case median.
 BENCHMARK(BM_Design_Si)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_Design_Si_Slsqp)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_Design_Si_ColdStart)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_Design_Fs)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_Design_Fs_Slsqp)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_Design_Si_OffGrid)->Unit(benchmark::kMillisecond)->Iterations(1);
@@ -353,6 +371,9 @@ const bool r9 = quell::bench::register_ratio(
 const bool r10 = quell::bench::register_ratio(
     {"BM_Design_NegEi_Limited_Thorough/iterations:1", "BM_Design_NegEi_Limited/iterations:3",
      "limited negative EI: both solvers, the shorter kept (--solver thorough) vs the fast path"});
+const bool r11 = quell::bench::register_ratio(
+    {"BM_Design_Si/iterations:3", "BM_Design_Si_ColdStart/iterations:3",
+     "SI grid: the fast path from the warm-start table vs from its cold starts, same problems"});
 const bool r6 = quell::bench::register_ratio(
     {"BM_Ls_Qp", "BM_Ls_Slsqp", "ls grid: exact active-set QP vs SLSQP on the same problems"});
 const bool r3 =
