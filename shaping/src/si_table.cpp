@@ -62,8 +62,8 @@ std::optional<SiActiveSet> node(std::size_t i, std::size_t v, std::size_t z) {
 std::optional<std::pair<std::size_t, double>> cell(std::span<const double> axis, double x,
                                                    bool log_scale) {
   if (!(x >= axis.front() && x <= axis.back())) return std::nullopt;
-  std::size_t k = static_cast<std::size_t>(std::upper_bound(axis.begin(), axis.end(), x) -
-                                           axis.begin());
+  std::size_t k =
+      static_cast<std::size_t>(std::upper_bound(axis.begin(), axis.end(), x) - axis.begin());
   k = std::min(k == 0 ? 0 : k - 1, axis.size() - 2);
   const double a = axis[k], b = axis[k + 1];
   const double u = log_scale ? std::log(x / a) / std::log(b / a) : (x - a) / (b - a);

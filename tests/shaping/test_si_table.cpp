@@ -54,8 +54,8 @@ TEST(SiTable, EveryNodeIsTheColdFastPath) {
         if (same && cold) {
           ++answered;
           same = cold->impulses.size() == node->impulses.size() &&
-                 cold->humps.size() == node->humps.size() &&
-                 cold->low_edge == node->low_edge && cold->high_edge == node->high_edge;
+                 cold->humps.size() == node->humps.size() && cold->low_edge == node->low_edge &&
+                 cold->high_edge == node->high_edge;
           for (std::size_t k = 0; same && k < cold->impulses.size(); ++k)
             same = std::abs(cold->impulses[k].time_s - node->impulses[k].time_s) < 1e-9 &&
                    std::abs(cold->impulses[k].amplitude - node->impulses[k].amplitude) < 1e-9;
