@@ -266,11 +266,14 @@ void fill_jacobian(const Unknowns& z, const Layout& L, double zeta, Out& jac, do
       Cx mom = 0.0;
       for (std::size_t i = 0; i < n; ++i) {
         const double a = L.amp(z, i), rho = L.tau(z, i) / tn;
-        const double w = std::pow(rho, d);
+        // rho^d and d rho^(d - 1) / tn: the zero and first moments (the vibration limits and
+        // samples, every evaluation of the band solvers) without pow, which was 5 % of an FS
+        // design; the same values (pow is exact for exponents 0 and 1).
+        const double w = d == 0 ? 1.0 : d == 1 ? rho : std::pow(rho, d);
         mom += a * w * ex[i];
         if (L.free_amps) dv(amp_col(i)) = w * ex[i];
         if (i > 0) {
-          const double dw = d == 0 ? 0.0 : d * std::pow(rho, d - 1) / tn;
+          const double dw = d == 0 ? 0.0 : d == 1 ? 1.0 / tn : d * std::pow(rho, d - 1) / tn;
           dv(tau_col(i)) = a * (dw + w * r * dl) * ex[i];
         }
       }
