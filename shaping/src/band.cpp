@@ -661,6 +661,12 @@ std::optional<BandShaper> fs_active_from(std::size_t n, double f_m, double zeta,
     p.equalities.at_model = ModelCondition::kNone;
     for (const std::size_t k : active) p.at_level.push_back(samples[k]);
     p.max_iterations = 20;
+    // Eight restore steps, then KKT Newton: the bench grid's median design (width 0.1,
+    // undamped) spent 127 row evaluations in a 20-step restore that stalled at |g| 0.44, then
+    // 18 in KKT Newton. Over the 54 off-grid designs, the 6 of the grid and 150 random ones,
+    // 7 to 20 steps give the same lengths and fast answers (8: one more); 5 or fewer lose up
+    // to 54 fast answers. Grid median 890k -> 647k instructions (7: 756k, 9: 688k).
+    p.restore_steps = 8;
     auto sol = solve_active_set(p, f_m, zeta, state);
     // A vanishing impulse leaves, as in si_active_from (4 of the 54 scan designs that went
     // to SLSQP settle here, at SLSQP's length).
