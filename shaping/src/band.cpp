@@ -808,20 +808,28 @@ std::optional<BandShaper> si_fast_cold(double f_m, double zeta, double vtol, dou
   return std::nullopt;
 }
 
-// The SI fast path from the table's warm start (si_table.hpp), when the table has one here:
-// the same active-set solve and checks as from the cold starts.
+// The SI fast path from the table's warm starts (si_table.hpp), when the table has some here:
+// the same active-set solve and checks as from the cold starts, from the start of the
+// heaviest set among the cell's corners, then from the next set's (a cell the set changes
+// across: the bench grid's I 0.05 / V 0.03 designs lie between a two- and a three-impulse
+// node, the heavier one the two-impulse).
 std::optional<BandShaper> si_fast_warm(double f_m, double zeta, double vtol, double insensitivity,
                                        double lo, double hi) {
-  std::optional<SiActiveSet> w = si_table_start(zeta, vtol, insensitivity);
-  if (!w) return std::nullopt;
-  SquareState st;
-  st.impulses = std::move(w->impulses);
-  for (Impulse& i : st.impulses) i.time_s /= f_m;
-  const std::size_t n = st.impulses.size();
-  auto r = si_active_from(n, f_m, zeta, vtol, lo, hi, std::move(st), w->low_edge, w->high_edge,
-                          &w->humps);
-  if (r) r->warm_start = true;
-  return r;
+  std::vector<SiActiveSet> starts = si_table_starts(zeta, vtol, insensitivity);
+  for (std::size_t k = 0; k < std::min<std::size_t>(starts.size(), 2); ++k) {
+    SiActiveSet& w = starts[k];
+    SquareState st;
+    st.impulses = std::move(w.impulses);
+    for (Impulse& i : st.impulses) i.time_s /= f_m;
+    const std::size_t n = st.impulses.size();
+    auto r = si_active_from(n, f_m, zeta, vtol, lo, hi, std::move(st), w.low_edge, w.high_edge,
+                            &w.humps);
+    if (r) {
+      r->warm_start = true;
+      return r;
+    }
+  }
+  return std::nullopt;
 }
 
 }  // namespace

@@ -85,45 +85,52 @@ std::optional<SiActiveSet> si_table_node(std::size_t i, std::size_t v, std::size
   return node(i, v, z);
 }
 
-std::optional<SiActiveSet> si_table_start(double zeta, double vtol, double insensitivity) {
+std::vector<SiActiveSet> si_table_starts(double zeta, double vtol, double insensitivity) {
   const Axes& a = axes();
   const auto ci = cell(a.insensitivity, insensitivity, false);
   const auto cv = cell(a.vtol, vtol, true);
   const auto cz = cell(a.zeta, zeta, false);
-  if (!ci || !cv || !cz) return std::nullopt;
-  // The corners and their multilinear weights; the set is the heaviest answered corner's, and
-  // the start interpolates the corners holding that set (weights renormalised).
-  std::array<std::optional<SiActiveSet>, 8> c;
-  std::array<double, 8> w{};
-  int ref = -1;
+  if (!ci || !cv || !cz) return {};
+  // The corners and their multilinear weights, grouped by active set.
+  struct Group {
+    SiActiveSet sum;  // weighted sums of the members' impulses and humps
+    double weight = 0.0;
+  };
+  std::vector<Group> groups;
   for (int k = 0; k < 8; ++k) {
     const std::size_t di = k & 1, dv = (k >> 1) & 1, dz = (k >> 2) & 1;
-    c[k] = node(ci->first + di, cv->first + dv, cz->first + dz);
-    w[k] = (di ? ci->second : 1.0 - ci->second) * (dv ? cv->second : 1.0 - cv->second) *
-           (dz ? cz->second : 1.0 - cz->second);
-    if (c[k] && (ref < 0 || w[k] > w[ref])) ref = k;
-  }
-  if (ref < 0) return std::nullopt;
-  const SiActiveSet& r = *c[ref];
-  SiActiveSet out = r;
-  for (Impulse& im : out.impulses) im = {0.0, 0.0};
-  for (double& h : out.humps) h = 0.0;
-  double total = 0.0;
-  for (int k = 0; k < 8; ++k) {
-    if (!c[k] || c[k]->impulses.size() != r.impulses.size() ||
-        c[k]->humps.size() != r.humps.size() || c[k]->low_edge != r.low_edge ||
-        c[k]->high_edge != r.high_edge)
-      continue;
-    total += w[k];
-    for (std::size_t j = 0; j < r.impulses.size(); ++j) {
-      out.impulses[j].time_s += w[k] * c[k]->impulses[j].time_s;
-      out.impulses[j].amplitude += w[k] * c[k]->impulses[j].amplitude;
+    const double w = (di ? ci->second : 1.0 - ci->second) * (dv ? cv->second : 1.0 - cv->second) *
+                     (dz ? cz->second : 1.0 - cz->second);
+    if (!(w > 0.0)) continue;  // a corner off the point's face of the cell
+    const std::optional<SiActiveSet> c = node(ci->first + di, cv->first + dv, cz->first + dz);
+    if (!c) continue;
+    auto g = std::find_if(groups.begin(), groups.end(), [&](const Group& x) {
+      return x.sum.impulses.size() == c->impulses.size() && x.sum.humps.size() == c->humps.size() &&
+             x.sum.low_edge == c->low_edge && x.sum.high_edge == c->high_edge;
+    });
+    if (g == groups.end()) {
+      Group fresh;
+      fresh.sum = *c;
+      for (Impulse& im : fresh.sum.impulses) im = {0.0, 0.0};
+      for (double& h : fresh.sum.humps) h = 0.0;
+      groups.push_back(std::move(fresh));
+      g = groups.end() - 1;
     }
-    for (std::size_t j = 0; j < r.humps.size(); ++j) out.humps[j] += w[k] * c[k]->humps[j];
+    g->weight += w;
+    for (std::size_t j = 0; j < c->impulses.size(); ++j) {
+      g->sum.impulses[j].time_s += w * c->impulses[j].time_s;
+      g->sum.impulses[j].amplitude += w * c->impulses[j].amplitude;
+    }
+    for (std::size_t j = 0; j < c->humps.size(); ++j) g->sum.humps[j] += w * c->humps[j];
   }
-  if (!(total > 0.0)) return r;  // the heaviest corner alone (the point on a face of the cell)
-  for (Impulse& im : out.impulses) im = {im.time_s / total, im.amplitude / total};
-  for (double& h : out.humps) h /= total;
+  std::stable_sort(groups.begin(), groups.end(),
+                   [](const Group& x, const Group& y) { return x.weight > y.weight; });
+  std::vector<SiActiveSet> out;
+  for (Group& g : groups) {
+    for (Impulse& im : g.sum.impulses) im = {im.time_s / g.weight, im.amplitude / g.weight};
+    for (double& h : g.sum.humps) h /= g.weight;
+    out.push_back(std::move(g.sum));
+  }
   return out;
 }
 

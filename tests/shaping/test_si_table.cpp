@@ -79,24 +79,50 @@ TEST(SiTable, StartAtANodeIsThatNode) {
                                 std::tuple{std::size_t{20}, std::size_t{8}, std::size_t{2}}}) {
     const auto node = qs::si_table_node(i, v, z);
     ASSERT_TRUE(node.has_value()) << i << " " << v << " " << z;
-    const auto s = qs::si_table_start(ax.zeta[z], ax.vtol[v], ax.insensitivity[i]);
-    ASSERT_TRUE(s.has_value());
-    ASSERT_EQ(s->impulses.size(), node->impulses.size());
-    for (std::size_t k = 0; k < s->impulses.size(); ++k) {
-      EXPECT_NEAR(s->impulses[k].time_s, node->impulses[k].time_s, 1e-12);
-      EXPECT_NEAR(s->impulses[k].amplitude, node->impulses[k].amplitude, 1e-12);
+    const auto s = qs::si_table_starts(ax.zeta[z], ax.vtol[v], ax.insensitivity[i]);
+    ASSERT_FALSE(s.empty());
+    // The node has weight 1: its set comes first, and its start is the node.
+    ASSERT_EQ(s[0].impulses.size(), node->impulses.size());
+    for (std::size_t k = 0; k < s[0].impulses.size(); ++k) {
+      EXPECT_NEAR(s[0].impulses[k].time_s, node->impulses[k].time_s, 1e-12);
+      EXPECT_NEAR(s[0].impulses[k].amplitude, node->impulses[k].amplitude, 1e-12);
     }
-    EXPECT_EQ(s->humps.size(), node->humps.size());
+    ASSERT_EQ(s[0].humps.size(), node->humps.size());
+    for (std::size_t k = 0; k < s[0].humps.size(); ++k)
+      EXPECT_NEAR(s[0].humps[k], node->humps[k], 1e-12);
   }
+}
+
+TEST(SiTable, StartsInterpolateWithinOneSet) {
+  // Midway between I nodes 0.47 and 0.51 (V 0.06, zeta 0.04: on nodes), both holding one set:
+  // the start is the mean of the two, and the only one.
+  const qs::SiTableAxes ax = qs::si_table_axes();
+  const std::size_t i = 11, v = 5, z = 1;
+  const auto a = qs::si_table_node(i, v, z), b = qs::si_table_node(i + 1, v, z);
+  ASSERT_TRUE(a && b);
+  ASSERT_EQ(a->impulses.size(), b->impulses.size());
+  ASSERT_EQ(a->humps.size(), b->humps.size());
+  const double I = 0.5 * (ax.insensitivity[i] + ax.insensitivity[i + 1]);
+  const auto s = qs::si_table_starts(ax.zeta[z], ax.vtol[v], I);
+  ASSERT_EQ(s.size(), 1U);
+  for (std::size_t k = 0; k < a->impulses.size(); ++k)
+    EXPECT_NEAR(s[0].impulses[k].time_s, 0.5 * (a->impulses[k].time_s + b->impulses[k].time_s),
+                1e-12);
+  // Across a change of set (I 0.03: two impulses, 0.07: three, at V 0.0294, zeta 0) both
+  // sets are offered, the nearer node's first.
+  const auto mixed = qs::si_table_starts(0.0, ax.vtol[3], 0.04);
+  ASSERT_EQ(mixed.size(), 2U);
+  EXPECT_EQ(mixed[0].impulses.size(), 2U);
+  EXPECT_EQ(mixed[1].impulses.size(), 3U);
 }
 
 TEST(SiTable, NoStartOutsideTheGrid) {
   const qs::SiTableAxes ax = qs::si_table_axes();
-  EXPECT_FALSE(qs::si_table_start(0.0, 0.05, 0.5 * ax.insensitivity.front()).has_value());
-  EXPECT_FALSE(qs::si_table_start(0.0, 0.05, ax.insensitivity.back() + 0.01).has_value());
-  EXPECT_FALSE(qs::si_table_start(0.0, 0.5 * ax.vtol.front(), 0.3).has_value());
-  EXPECT_FALSE(qs::si_table_start(ax.zeta.back() + 0.01, 0.05, 0.3).has_value());
-  EXPECT_TRUE(qs::si_table_start(0.05, 0.05, 0.3).has_value());
+  EXPECT_TRUE(qs::si_table_starts(0.0, 0.05, 0.5 * ax.insensitivity.front()).empty());
+  EXPECT_TRUE(qs::si_table_starts(0.0, 0.05, ax.insensitivity.back() + 0.01).empty());
+  EXPECT_TRUE(qs::si_table_starts(0.0, 0.5 * ax.vtol.front(), 0.3).empty());
+  EXPECT_TRUE(qs::si_table_starts(ax.zeta.back() + 0.01, 0.05, 0.3).empty());
+  EXPECT_FALSE(qs::si_table_starts(0.05, 0.05, 0.3).empty());
   EXPECT_THROW((void)qs::si_table_node(ax.insensitivity.size(), 0, 0), std::out_of_range);
   EXPECT_THROW((void)qs::si_fast_active_set(0.0, 0.3, 0.3), std::invalid_argument);
   EXPECT_THROW((void)qs::si_fast_active_set(-0.1, 0.05, 0.3), std::invalid_argument);
@@ -108,7 +134,7 @@ TEST(SiTable, WarmStartsGiveTheColdAnswersOnSeededRequests) {
   // against what it gave without the table (cold fast path, else SLSQP). At generation, over
   // 1100 other requests (seeds 1-3), every length was equal (|difference| < 1e-9 relative), and
   // in 3 the table path found a verified shaper where neither other path did. Here both answer
-  // 114 of the 120 and the warm start settles in 82.
+  // 114 of the 120 and the warm start settles in 84 (82 from the heaviest set alone).
   const unsigned seed = 20261222;
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> freq(0.3, 30.0), width(0.03, 1.47),

@@ -49,9 +49,11 @@ SiTableAxes si_table_axes();
 /// Throws std::out_of_range outside the axes.
 std::optional<SiActiveSet> si_table_node(std::size_t i, std::size_t v, std::size_t z);
 
-/// The warm start for (zeta, vtol, I): when the 8 nodes around the point hold one active set
-/// (same impulse count, humps and edges), their impulses and humps interpolated (multilinear
-/// in I, log V and zeta); otherwise, or outside the grid, empty.
-std::optional<SiActiveSet> si_table_start(double zeta, double vtol, double insensitivity);
+/// The warm starts for (zeta, vtol, I): one per active set (impulse count, hump count,
+/// edges held) among the answered nodes of the cell around the point, its impulses and humps
+/// interpolated over the corners holding it (multilinear in I, log V and zeta, the weights
+/// renormalised over those corners), the set with the largest total weight first. Empty
+/// outside the grid or when no corner has an answer.
+std::vector<SiActiveSet> si_table_starts(double zeta, double vtol, double insensitivity);
 
 }  // namespace quell::shaping
