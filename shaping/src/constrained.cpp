@@ -514,7 +514,7 @@ struct ActiveRows {
     evaluate_weighted_hessian(level_vectors, zeta, x.data(), lw.data(), hl.data());
     h.topLeftCorner(c, c) += hl;
   }
-  Eigen::VectorXd lv, lw;
+  Eigen::VectorXd lv, lw, trial;
   RowMatrix lj;
   Eigen::MatrixXd hl;
 
@@ -524,7 +524,8 @@ struct ActiveRows {
   double backtrack(const Eigen::VectorXd& x, const Eigen::VectorXd& step, double norm0,
                    Eigen::VectorXd& g_out, RowMatrix& jac_out, int& evaluations) {
     for (double lambda = 1.0; lambda > 1e-3; lambda *= 0.5) {
-      eval(x + lambda * step, g_out, jac_out);
+      trial = x + lambda * step;  // kept: no allocation per trial point
+      eval(trial, g_out, jac_out);
       ++evaluations;
       if (g_out.allFinite() && g_out.norm() < norm0) return lambda;
     }
@@ -552,6 +553,27 @@ std::optional<Eigen::VectorXd> gram_solve(const RowMatrix& j, const Eigen::Vecto
 Eigen::VectorXd min_norm_solve(const RowMatrix& j, const Eigen::VectorXd& rhs) {
   if (const auto y = gram_solve(j, rhs)) return j.transpose() * *y;
   return j.completeOrthogonalDecomposition().solve(rhs);
+}
+
+// The minimum-norm Newton step onto the rows, min_norm_solve(j, -g), into `out` without
+// allocating (work space kept per thread: the restore and the descent's return onto the rows
+// take it at every step, and allocation was a tenth of an FS design). The same values:
+// -J^T (J J^T)^-1 g is min_norm_solve's J^T (J J^T)^-1 (-g) with the sign moved, exact in
+// floating point.
+void min_norm_step(const RowMatrix& j, const Eigen::VectorXd& g, Eigen::VectorXd& out) {
+  thread_local Eigen::MatrixXd gram;
+  thread_local Eigen::LLT<Eigen::MatrixXd> llt;
+  thread_local Eigen::VectorXd y;
+  gram.noalias() = j * j.transpose();
+  llt.compute(gram);
+  if (llt.info() == Eigen::Success) {
+    y = llt.solve(g);
+    if (y.allFinite()) {
+      out.noalias() = -(j.transpose() * y);
+      return;
+    }
+  }
+  out = j.completeOrthogonalDecomposition().solve(-g);
 }
 
 // The least-squares multipliers of min tau_n on the rows: mu minimising |grad_f + J^T mu|,
@@ -633,6 +655,7 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
   // 330-design scan keep every fast answer with this rule, and I 0.2 / zeta 0 / V 0.03 saves
   // about 110 row evaluations); one crawling step alone can precede a fast approach (an
   // off-grid design went to SLSQP when one was enough).
+  Eigen::VectorXd restore_step, onto_step;  // the restore's and onto's steps (kept)
   auto restore = [&](int steps) -> bool {
     ar.eval(x, g, jac);
     ++sol.jacobian_evaluations;
@@ -640,12 +663,12 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
     for (int it = 0; it < steps; ++it) {
       if (!g.allFinite()) return false;
       if (g.lpNorm<Eigen::Infinity>() < 1e-10) break;
-      const Eigen::VectorXd step = min_norm_solve(jac, -g);
-      if (!step.allFinite()) return false;
+      min_norm_step(jac, g, restore_step);
+      if (!restore_step.allFinite()) return false;
       const double norm0 = g.norm();
-      const double lambda = ar.backtrack(x, step, norm0, gp, jp, sol.jacobian_evaluations);
+      const double lambda = ar.backtrack(x, restore_step, norm0, gp, jp, sol.jacobian_evaluations);
       if (lambda == 0.0) break;  // no descent: leave the rest to KKT Newton
-      x += lambda * step;
+      x += lambda * restore_step;
       g = gp;
       jac = jp;
       crawling = crawled(lambda, norm0, g.norm()) ? crawling + 1 : 0;
@@ -707,9 +730,9 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
       if (norm <= 1e-13) return true;
       if (s >= 8 || norm > 0.5 * previous) return false;
       previous = norm;
-      const Eigen::VectorXd step = min_norm_solve(jt, -gt);
-      if (!step.allFinite()) return false;
-      xt += step;
+      min_norm_step(jt, gt, onto_step);
+      if (!onto_step.allFinite()) return false;
+      xt += onto_step;
     }
   };
   // Longest tangent step (packed unknowns): halved with each shortened step, doubled back
