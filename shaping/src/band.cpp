@@ -808,27 +808,31 @@ std::optional<BandShaper> si_fast_cold(double f_m, double zeta, double vtol, dou
   return std::nullopt;
 }
 
+// The SI fast path from a settled set (si_table.hpp: impulses at 1 Hz) for f_m: the same
+// active-set solve and checks as from the cold starts, KKT Newton at once (the start is near
+// the KKT point, off the rows).
+std::optional<BandShaper> si_from_set(const SiActiveSet& w, double f_m, double zeta, double vtol,
+                                      double lo, double hi, SiActiveSet* record) {
+  SquareState st;
+  st.impulses = w.impulses;
+  for (Impulse& i : st.impulses) i.time_s /= f_m;
+  const std::size_t n = st.impulses.size();
+  return si_active_from(n, f_m, zeta, vtol, lo, hi, std::move(st), w.low_edge, w.high_edge,
+                        &w.humps, record);
+}
+
 // The SI fast path from the table's warm starts (si_table.hpp), when the table has some here:
-// the same active-set solve and checks as from the cold starts, from the start of the
-// heaviest set among the cell's corners, then from the next set's (a cell the set changes
-// across: the bench grid's I 0.05 / V 0.03 designs lie between a two- and a three-impulse
-// node, the heavier one the two-impulse).
+// from the start of the heaviest set among the cell's corners, then from the next set's (a
+// cell the set changes across: the bench grid's I 0.05 / V 0.03 designs lie between a two-
+// and a three-impulse node, the heavier one the two-impulse).
 std::optional<BandShaper> si_fast_warm(double f_m, double zeta, double vtol, double insensitivity,
                                        double lo, double hi) {
-  std::vector<SiActiveSet> starts = si_table_starts(zeta, vtol, insensitivity);
-  for (std::size_t k = 0; k < std::min<std::size_t>(starts.size(), 2); ++k) {
-    SiActiveSet& w = starts[k];
-    SquareState st;
-    st.impulses = std::move(w.impulses);
-    for (Impulse& i : st.impulses) i.time_s /= f_m;
-    const std::size_t n = st.impulses.size();
-    auto r = si_active_from(n, f_m, zeta, vtol, lo, hi, std::move(st), w.low_edge, w.high_edge,
-                            &w.humps);
-    if (r) {
+  const std::vector<SiActiveSet> starts = si_table_starts(zeta, vtol, insensitivity);
+  for (std::size_t k = 0; k < std::min<std::size_t>(starts.size(), 2); ++k)
+    if (auto r = si_from_set(starts[k], f_m, zeta, vtol, lo, hi, nullptr)) {
       r->warm_start = true;
       return r;
     }
-  }
   return std::nullopt;
 }
 
@@ -841,6 +845,20 @@ std::optional<SiActiveSet> si_fast_active_set(double zeta, double vtol, double i
   SiActiveSet record;
   if (!si_fast_cold(1.0, zeta, vtol, 1.0 - insensitivity / 2, 1.0 + insensitivity / 2, first, bands,
                     &record))
+    return std::nullopt;
+  return record;
+}
+
+std::optional<SiActiveSet> si_fast_active_set_from(const SiActiveSet& start, double zeta,
+                                                   double vtol, double insensitivity) {
+  constexpr const char* kWhere = "shaping::si_fast_active_set_from";
+  check_si(kWhere, zeta, vtol, insensitivity);
+  if (start.impulses.size() < 2 || start.impulses.size() > 8)
+    fail_input(kWhere, "start.impulses has " + std::to_string(start.impulses.size()) +
+                           " impulses; a start needs 2..8");
+  SiActiveSet record;
+  if (!si_from_set(start, 1.0, zeta, vtol, 1.0 - insensitivity / 2, 1.0 + insensitivity / 2,
+                   &record))
     return std::nullopt;
   return record;
 }

@@ -12,8 +12,9 @@ namespace quell::shaping {
 namespace {
 
 // The table: per node (zeta outermost, then V, then I), the impulse count n (0: no fast-path
-// answer, nothing follows), the hump count h, the edges held (1: low, 2: high, 3: both), the
-// times t_2..t_n (periods), the amplitudes A_1..A_n and the hump ratios (ascending).
+// answer, nothing follows), the hump count h, flags (1: the low edge held, 2: the high edge,
+// 4: continued from a neighbour), the times t_2..t_n (periods), the amplitudes A_1..A_n and the
+// hump ratios (ascending).
 #include "si_table_data.inc"
 
 constexpr std::size_t kI = 37, kV = 10, kZ = 8;
@@ -50,6 +51,7 @@ std::optional<SiActiveSet> node(std::size_t i, std::size_t v, std::size_t z) {
   SiActiveSet s;
   s.low_edge = (edges & 1) != 0;
   s.high_edge = (edges & 2) != 0;
+  s.continued = (edges & 4) != 0;
   const double* t = r + 3;
   const double* a = t + (n - 1);
   for (std::size_t k = 0; k < n; ++k) s.impulses.push_back({k == 0 ? 0.0 : t[k - 1], a[k]});

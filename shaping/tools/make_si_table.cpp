@@ -1,11 +1,14 @@
 // Generates shaping/src/si_table_data.inc, the SI fast path's warm-start table (si_table.hpp):
-// si_fast_active_set (the cold fast path, no table) at every node of si_table_axes(), at 1 Hz.
+// si_fast_active_set (the cold fast path, no table) at every node of si_table_axes(), at 1 Hz,
+// then continued into the nodes it leaves empty (si_table_node).
 //
 //   quell_make_si_table OUTPUT      (scripts/make-si-table.sh runs it)
 //
 // Written to OUTPUT.tmp and renamed over OUTPUT when complete. Two worker threads (the
 // machine's cores); the nodes are independent.
 
+#include <algorithm>
+#include <array>
 #include <atomic>
 #include <cstdio>
 #include <exception>
@@ -16,6 +19,7 @@
 #include <thread>
 #include <vector>
 
+#include "quell/shaping/band.hpp"
 #include "quell/shaping/si_table.hpp"
 
 namespace qs = quell::shaping;
@@ -30,23 +34,69 @@ int main(int argc, char** argv) {
   const std::size_t ni = ax.insensitivity.size(), nv = ax.vtol.size(), nz = ax.zeta.size();
   const std::size_t count = ni * nv * nz;
   std::vector<std::optional<qs::SiActiveSet>> sets(count);
-  std::atomic<std::size_t> next{0};
   std::atomic<bool> failed{false};
-  auto work = [&] {
-    try {
-      for (std::size_t k = next++; k < count; k = next++) {
-        const std::size_t i = k % ni, v = (k / ni) % nv, z = k / (ni * nv);
-        sets[k] = qs::si_fast_active_set(ax.zeta[z], ax.vtol[v], ax.insensitivity[i]);
+  // Runs job(k) for k in [0, count) on two threads.
+  auto parallel = [&](auto job) {
+    std::atomic<std::size_t> next{0};
+    auto work = [&] {
+      try {
+        for (std::size_t k = next++; k < count; k = next++) job(k);
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "quell_make_si_table: %s\n", e.what());
+        failed = true;
       }
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "quell_make_si_table: %s\n", e.what());
-      failed = true;
-    }
+    };
+    std::thread a(work), b(work);
+    a.join();
+    b.join();
   };
-  std::thread a(work), b(work);
-  a.join();
-  b.join();
+  auto axes_of = [&](std::size_t k) {
+    return std::array<std::size_t, 3>{k % ni, (k / ni) % nv, k / (ni * nv)};
+  };
+  // The cold fast path at every node.
+  parallel([&](std::size_t k) {
+    const auto [i, v, z] = axes_of(k);
+    sets[k] = qs::si_fast_active_set(ax.zeta[z], ax.vtol[v], ax.insensitivity[i]);
+  });
   if (failed) return 1;
+  const std::size_t cold = static_cast<std::size_t>(
+      std::count_if(sets.begin(), sets.end(), [](const auto& s) { return s.has_value(); }));
+  // Continuation into the nodes the cold path leaves to SLSQP: from each answered neighbour
+  // (I, V, zeta +-1; the sets of the previous pass only, so the result does not depend on the
+  // threads' order), kept when no longer than SLSQP's answer there (or SLSQP has none), until
+  // a pass adds none.
+  std::vector<double> slsqp(count, -2.0);  // SLSQP's length at 1 Hz (-1: none), computed once
+  for (int pass = 0; pass < 32; ++pass) {
+    const std::vector<std::optional<qs::SiActiveSet>> before = sets;
+    parallel([&](std::size_t k) {
+      if (before[k]) return;
+      const auto [i, v, z] = axes_of(k);
+      const long step[3] = {1, static_cast<long>(ni), static_cast<long>(ni * nv)};
+      const std::size_t at[3] = {i, v, z}, size[3] = {ni, nv, nz};
+      for (int d = 0; d < 3 && !sets[k]; ++d)
+        for (const int dir : {-1, 1}) {
+          if ((dir < 0 && at[d] == 0) || (dir > 0 && at[d] + 1 == size[d])) continue;
+          const auto& from = before[static_cast<std::size_t>(static_cast<long>(k) + dir * step[d])];
+          if (!from) continue;
+          auto r = qs::si_fast_active_set_from(*from, ax.zeta[z], ax.vtol[v], ax.insensitivity[i]);
+          if (!r) continue;
+          if (slsqp[k] < -1.5) {
+            const auto s = qs::solve_si(1.0, ax.zeta[z], ax.vtol[v], ax.insensitivity[i],
+                                        qs::BandSolver::kSlsqp);
+            slsqp[k] = s ? s->objective : -1.0;
+          }
+          if (slsqp[k] >= 0.0 && r->impulses.back().time_s > slsqp[k] * (1.0 + 1e-9)) continue;
+          r->continued = true;
+          sets[k] = std::move(r);
+          break;
+        }
+    });
+    if (failed) return 1;
+    std::size_t added = 0;
+    for (std::size_t k = 0; k < count; ++k) added += !before[k] && sets[k] ? 1 : 0;
+    std::fprintf(stderr, "quell_make_si_table: pass %d continued into %zu nodes\n", pass, added);
+    if (added == 0) break;
+  }
 
   std::ostringstream out;
   out.precision(12);
@@ -69,7 +119,8 @@ int main(int argc, char** argv) {
     at += 3 + 2 * s->impulses.size() - 1 + s->humps.size();
     ++answered;
     const std::size_t n = s->impulses.size();
-    out << n << ',' << s->humps.size() << ',' << ((s->low_edge ? 1 : 0) + (s->high_edge ? 2 : 0));
+    out << n << ',' << s->humps.size() << ','
+        << ((s->low_edge ? 1 : 0) + (s->high_edge ? 2 : 0) + (s->continued ? 4 : 0));
     for (std::size_t j = 1; j < n; ++j) out << ',' << s->impulses[j].time_s;
     for (std::size_t j = 0; j < n; ++j) out << ',' << s->impulses[j].amplitude;
     for (const double h : s->humps) out << ',' << h;
@@ -95,7 +146,8 @@ int main(int argc, char** argv) {
     std::remove(tmp.c_str());
     return 1;
   }
-  std::fprintf(stderr, "quell_make_si_table: %zu of %zu nodes answered by the fast path -> %s\n",
-               answered, count, path.c_str());
+  std::fprintf(stderr,
+               "quell_make_si_table: %zu of %zu nodes answered (%zu by the cold fast path) -> %s\n",
+               answered, count, cold, path.c_str());
   return 0;
 }

@@ -394,7 +394,9 @@ TEST(SiFast, DesignReportsTheSolver) {
   EXPECT_EQ(s->solver, "active-set");
   spec.mode = {1.0, 0.12};
   spec.insensitivity = 0.35;
-  spec.vtol = 0.02;  // one it does not (four impulses, damped, V 0.02: no start settles)
+  // One it does not: damped, V 0.008 (below the warm-start table's V range, and no cold start
+  // settles). (V 0.02 here went to SLSQP until the table's continued nodes covered it.)
+  spec.vtol = 0.008;
   const auto t = qs::design(qs::Family::kSi, spec);
   ASSERT_TRUE(t.has_value()) << t.error().reason;
   EXPECT_EQ(t->solver, "slsqp");

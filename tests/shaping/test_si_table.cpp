@@ -38,38 +38,82 @@ double cold_length(double f, double z, double v, double I) {
 
 }  // namespace
 
-TEST(SiTable, EveryNodeIsTheColdFastPath) {
+namespace {
+
+// Whether two settled sets are one: the same rows, impulses and humps to 1e-9.
+bool same_set(const qs::SiActiveSet& a, const qs::SiActiveSet& b) {
+  if (a.impulses.size() != b.impulses.size() || a.humps.size() != b.humps.size() ||
+      a.low_edge != b.low_edge || a.high_edge != b.high_edge)
+    return false;
+  for (std::size_t k = 0; k < a.impulses.size(); ++k)
+    if (!(std::abs(a.impulses[k].time_s - b.impulses[k].time_s) < 1e-9 &&
+          std::abs(a.impulses[k].amplitude - b.impulses[k].amplitude) < 1e-9))
+      return false;
+  for (std::size_t k = 0; k < a.humps.size(); ++k)
+    if (!(std::abs(a.humps[k] - b.humps[k]) < 1e-9)) return false;
+  return true;
+}
+
+}  // namespace
+
+TEST(SiTable, EveryNodeIsTheColdFastPathOrSettlesItself) {
   // The table is generated from the solver (scripts/make-si-table.sh); a change to the SI fast
-  // path that moves any node's answer must regenerate it.
+  // path that moves any node's answer must regenerate it. A node the cold path answers holds
+  // that answer; one it leaves empty may hold a set continued from a neighbour, which must be
+  // a settled fast answer there (solved again from itself, it stays).
   const qs::SiTableAxes ax = qs::si_table_axes();
   ASSERT_EQ(ax.insensitivity.size() * ax.vtol.size() * ax.zeta.size(), 2960U);
-  int answered = 0, mismatched = 0;
+  int cold_answers = 0, continued = 0, mismatched = 0;
   for (std::size_t z = 0; z < ax.zeta.size(); ++z)
     for (std::size_t v = 0; v < ax.vtol.size(); ++v)
       for (std::size_t i = 0; i < ax.insensitivity.size(); ++i) {
-        const std::string where = at(ax.insensitivity[i], ax.zeta[z], ax.vtol[v]);
-        const auto cold = qs::si_fast_active_set(ax.zeta[z], ax.vtol[v], ax.insensitivity[i]);
+        const double I = ax.insensitivity[i], zeta = ax.zeta[z], vtol = ax.vtol[v];
+        const auto cold = qs::si_fast_active_set(zeta, vtol, I);
         const auto node = qs::si_table_node(i, v, z);
-        bool same = cold.has_value() == node.has_value();
-        if (same && cold) {
-          ++answered;
-          same = cold->impulses.size() == node->impulses.size() &&
-                 cold->humps.size() == node->humps.size() && cold->low_edge == node->low_edge &&
-                 cold->high_edge == node->high_edge;
-          for (std::size_t k = 0; same && k < cold->impulses.size(); ++k)
-            same = std::abs(cold->impulses[k].time_s - node->impulses[k].time_s) < 1e-9 &&
-                   std::abs(cold->impulses[k].amplitude - node->impulses[k].amplitude) < 1e-9;
-          for (std::size_t k = 0; same && k < cold->humps.size(); ++k)
-            same = std::abs(cold->humps[k] - node->humps[k]) < 1e-9;
+        bool ok = true;
+        if (cold) {
+          ++cold_answers;
+          ok = node && !node->continued && same_set(*cold, *node);
+        } else if (node) {
+          ++continued;
+          const auto again = qs::si_fast_active_set_from(*node, zeta, vtol, I);
+          ok = node->continued && again && same_set(*again, *node);
         }
-        if (!same && ++mismatched <= 5) {
-          ADD_FAILURE() << where << ": the table's node differs from the solver's answer; run "
-                        << "scripts/make-si-table.sh";
+        if (!ok && ++mismatched <= 5) {
+          ADD_FAILURE() << at(I, zeta, vtol) << ": the table's node is not the solver's answer; "
+                        << "run scripts/make-si-table.sh";
         }
       }
   EXPECT_EQ(mismatched, 0);
-  // 2019 of the 2960 nodes at generation; the rest go to SLSQP or have no solution.
-  EXPECT_EQ(answered, 2019);
+  // At generation: 2019 cold answers, 647 continued; the other 294 nodes have no fast answer.
+  EXPECT_EQ(cold_answers, 2019);
+  EXPECT_EQ(continued, 647);
+}
+
+TEST(SiTable, ContinuedNodesAreNoLongerThanSlsqp) {
+  // The generator keeps a continued set only when it is no longer than SLSQP's answer at the
+  // node; a seeded sample of them is checked again.
+  const qs::SiTableAxes ax = qs::si_table_axes();
+  std::mt19937 rng(20261222);
+  std::uniform_int_distribution<std::size_t> pick_i(0, ax.insensitivity.size() - 1),
+      pick_v(0, ax.vtol.size() - 1), pick_z(0, ax.zeta.size() - 1);
+  int checked = 0;
+  for (int tries = 0; tries < 4000 && checked < 30; ++tries) {
+    const std::size_t i = pick_i(rng), v = pick_v(rng), z = pick_z(rng);
+    const auto node = qs::si_table_node(i, v, z);
+    if (!node || !node->continued) continue;
+    ++checked;
+    const double I = ax.insensitivity[i], zeta = ax.zeta[z], vtol = ax.vtol[v];
+    const auto s = qs::solve_si(1.0, zeta, vtol, I, qs::BandSolver::kSlsqp);
+    if (s) {
+      EXPECT_LE(node->impulses.back().time_s, s->objective * (1 + 1e-9)) << at(I, zeta, vtol);
+    }
+    // And it holds the band.
+    const qs::ImpulseSequence seq(node->impulses);
+    const qs::BandPeak peak = qs::band_peak(seq, zeta, 1 - I / 2, 1 + I / 2);
+    EXPECT_LE(peak.residual, vtol + 1e-9) << at(I, zeta, vtol);
+  }
+  EXPECT_EQ(checked, 30);
 }
 
 TEST(SiTable, StartAtANodeIsThatNode) {
@@ -132,9 +176,10 @@ TEST(SiTable, NoStartOutsideTheGrid) {
 TEST(SiTable, WarmStartsGiveTheColdAnswersOnSeededRequests) {
   // Random requests over the table's range at random frequencies: solve_si (table first)
   // against what it gave without the table (cold fast path, else SLSQP). At generation, over
-  // 1100 other requests (seeds 1-3), every length was equal (|difference| < 1e-9 relative), and
-  // in 3 the table path found a verified shaper where neither other path did. Here both answer
-  // 114 of the 120 and the warm start settles in 84 (82 from the heaviest set alone).
+  // 1200 other requests (seeds 1-3, 400 each), no length was longer (two were shorter than
+  // SLSQP's, by 2e-5 and 1e-6 relative; the rest equal to 1e-9), and in 20 the table path found
+  // a verified shaper where neither other path did. Here the old paths answer 114 of the 120,
+  // the table path 115, 108 of them from the warm start (84 before the continued nodes).
   const unsigned seed = 20261222;
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> freq(0.3, 30.0), width(0.03, 1.47),
@@ -158,10 +203,11 @@ TEST(SiTable, WarmStartsGiveTheColdAnswersOnSeededRequests) {
     EXPECT_NEAR(a->sequence.gain(), 1.0, 1e-12) << where;
     if (ref < 0.0) continue;
     ++both;
-    EXPECT_NEAR(a->objective, ref, 1e-9 * ref) << where << (a->warm_start ? " (warm)" : "");
+    EXPECT_LE(a->objective, ref * (1 + 1e-9)) << where << (a->warm_start ? " (warm)" : "");
+    EXPECT_NEAR(a->objective, ref, 1e-4 * ref) << where << (a->warm_start ? " (warm)" : "");
   }
   EXPECT_GE(both, 100);
-  EXPECT_GE(warm, 80) << "the warm start settled in " << warm << " of " << kCases;
+  EXPECT_GE(warm, 105) << "the warm start settled in " << warm << " of " << kCases;
 }
 
 TEST(SiTable, BenchGridSettlesFromTheTable) {

@@ -29,12 +29,21 @@ struct SiActiveSet {
   std::vector<double> humps;
   bool low_edge = false;
   bool high_edge = false;
+  /// In the table: settled from a neighbouring node's set where the cold path found none
+  /// (see si_table_node), not by the cold path.
+  bool continued = false;
 };
 
 /// The SI fast path from its cold starts (the stretched widest shapers, the spread start; no
 /// table) at 1 Hz: the active set it settles on, or empty where it finds none (SLSQP answers
 /// there). Validates as solve_si does.
 std::optional<SiActiveSet> si_fast_active_set(double zeta, double vtol, double insensitivity);
+
+/// The SI fast path from `start` (a settled set at 1 Hz, another request's: impulses, humps,
+/// edges) for (zeta, vtol, I): the set it settles on with the same checks, or empty. How the
+/// table's generator continues answers into nodes the cold path leaves to SLSQP.
+std::optional<SiActiveSet> si_fast_active_set_from(const SiActiveSet& start, double zeta,
+                                                   double vtol, double insensitivity);
 
 /// The grid's axes: I (uniform), V (geometric), zeta (uniform), each ascending. The nodes lie
 /// off the round values of typical requests (and of the bench grid) except zeta = 0.
@@ -45,8 +54,10 @@ struct SiTableAxes {
 };
 SiTableAxes si_table_axes();
 
-/// The table's entry at node (i, v, z) of the axes: empty where the fast path had no answer.
-/// Throws std::out_of_range outside the axes.
+/// The table's entry at node (i, v, z) of the axes: the cold fast path's answer there, else
+/// (continued = true) one settled from a neighbouring node's set (si_fast_active_set_from, in
+/// passes over the grid) that is no longer than SLSQP's answer at the node; empty where
+/// neither exists. Throws std::out_of_range outside the axes.
 std::optional<SiActiveSet> si_table_node(std::size_t i, std::size_t v, std::size_t z);
 
 /// The warm starts for (zeta, vtol, I): one per active set (impulse count, hump count,
