@@ -838,6 +838,12 @@ std::optional<BandShaper> si_fast_warm(double f_m, double zeta, double vtol, dou
 
 }  // namespace
 
+int si_first_impulses(double insensitivity, double zeta, double vtol) {
+  check_si("shaping::si_first_impulses", zeta, vtol, insensitivity);
+  WidestBands bands(vtol, true);
+  return si_first_count(insensitivity, zeta, vtol, bands);
+}
+
 std::optional<SiActiveSet> si_fast_active_set(double zeta, double vtol, double insensitivity) {
   check_si("shaping::si_fast_active_set", zeta, vtol, insensitivity);
   WidestBands bands(vtol, true);
@@ -870,16 +876,19 @@ Expected<BandShaper> solve_si(double frequency_hz, double zeta, double vtol, dou
   check_si(kWhere, zeta, vtol, insensitivity);
   const double lo = 1.0 - insensitivity / 2, hi = 1.0 + insensitivity / 2;
   WidestBands bands(vtol, true), slsqp_bands(vtol, false);
-  const int first = si_first_count(insensitivity, zeta, vtol, bands);
   std::optional<BandShaper> best;
   std::string reasons;
-  if (solver != BandSolver::kSlsqp) {
-    // From the table's warm start, else from the cold starts; when neither finds a verified
-    // shaper the whole design goes to SLSQP.
+  // The table's warm start first: it needs no impulse count (the count rule's widest bands
+  // cost a fifth of the bench grid's median design at V != 0.05, 115k instructions).
+  if (solver != BandSolver::kSlsqp)
     best = si_fast_warm(frequency_hz, zeta, vtol, insensitivity, lo, hi);
-    if (!best) best = si_fast_cold(frequency_hz, zeta, vtol, lo, hi, first, bands, nullptr);
-    if (best) best->tree_impulses = first;
-  }
+  // Else from the cold starts at the first count; when neither finds a verified shaper the
+  // whole design goes to SLSQP.
+  int first = 0;
+  if (!best || solver == BandSolver::kThorough)
+    first = si_first_count(insensitivity, zeta, vtol, bands);
+  if (solver != BandSolver::kSlsqp && !best)
+    best = si_fast_cold(frequency_hz, zeta, vtol, lo, hi, first, bands, nullptr);
   const bool slsqp = !best || solver == BandSolver::kThorough;
   std::optional<BandShaper> found;  // SLSQP's
   for (int n = first; n <= 8 && slsqp; ++n) {
@@ -888,7 +897,6 @@ Expected<BandShaper> solve_si(double frequency_hz, double zeta, double vtol, dou
     auto r =
         si_with(static_cast<std::size_t>(n), frequency_hz, zeta, vtol, lo, hi, !found, slsqp_bands);
     if (r) {
-      r->tree_impulses = first;
       if (!found || r->objective < found->objective - 1e-12) found = std::move(*r);
       if (n >= first + 1) break;  // one more impulse than the first success is tried
     } else {
@@ -968,7 +976,6 @@ Expected<BandShaper> solve_fs(double f_lo_hz, double f_hi_hz, double zeta, doubl
     if (auto r = fs_active(static_cast<std::size_t>(first), f_m, zeta, vtol,
                            grid(lo, hi, zeta, vtol, samples), bands)) {
       best = std::move(*r);
-      best->tree_impulses = first;
     }
   }
   const bool slsqp = !best || solver == BandSolver::kThorough;
@@ -990,7 +997,6 @@ Expected<BandShaper> solve_fs(double f_lo_hz, double f_hi_hz, double zeta, doubl
     BandShaper b;
     b.sequence = sequence_of(sol->state);
     b.objective = b.sequence.duration_s();
-    b.tree_impulses = first;
     for (const VibrationLimit& l : p.limits)
       b.peak_in_band =
           std::max(b.peak_in_band, residual_vibration(b.sequence, l.ratio * f_m, zeta));

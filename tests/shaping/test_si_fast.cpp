@@ -307,7 +307,9 @@ TEST(SiFast, OneImpulseFewerThanTheCountRule) {
     qs::BandShaper a;
     expect_fast_at_slsqp_length(I, z, v, &a, false);
     EXPECT_EQ(a.sequence.impulses().size(), count) << "I " << I;
-    EXPECT_LT(a.sequence.impulses().size(), static_cast<std::size_t>(a.tree_impulses)) << "I " << I;
+    EXPECT_LT(a.sequence.impulses().size(),
+              static_cast<std::size_t>(qs::si_first_impulses(I, z, v)))
+        << "I " << I;
   }
 }
 

@@ -33,6 +33,11 @@ int si_tree_humps(double insensitivity, double zeta);
 /// Report Eq. 32 (V = 0.05): the number of impulses (2, 3 or 4; the tree ends at 4).
 int si_tree_impulses(double insensitivity, double zeta);
 
+/// The impulse count the SI's cold paths start from (solve_si): the report's tree (Eq. 32)
+/// for V = 0.05 when it gives fewer than 4, else the EI-count rule (the fewest impulses whose
+/// widest undamped shaper, ZV or multi-hump EI, reaches width I at V). Validates as solve_si.
+int si_first_impulses(double insensitivity, double zeta, double vtol);
+
 /// Report Eq. 36: the fitted two-impulse SI shaper (V = 0.05, times in damped periods).
 /// Empty outside its range (vtol != 0.05, or tree 32 gives more than two impulses).
 std::optional<ImpulseSequence> si_fit(double frequency_hz, double zeta, double vtol,
@@ -62,7 +67,6 @@ struct BandShaper {
   double band_high_hz = 0.0;
   double peak_in_band = 0.0;  ///< largest residual on the band (SI), or at the samples (FS, LS)
   double objective = 0.0;     ///< length in s (SI, FS) or mean V^2 (LS)
-  int tree_impulses = 0;      ///< SI: the report's tree (V = 0.05) or the EI-count rule
   int exchange_rounds = 0;    ///< SI: rounds until the band held
   /// SI, FS: true when the active-set KKT Newton found the shaper, false when SLSQP did.
   bool active_set = false;
