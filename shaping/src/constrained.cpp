@@ -534,53 +534,52 @@ struct ActiveRows {
 };
 
 // y with (J J^T) y = rhs, by Cholesky of the small k x k Gram matrix of the rows J (k x m,
-// k < m); empty when that is not positive definite (J rank-deficient) or y is not finite.
-std::optional<Eigen::VectorXd> gram_solve(const RowMatrix& j, const Eigen::VectorXd& rhs) {
+// k < m), into `y`; false when that is not positive definite (J rank-deficient) or y is not
+// finite.
+bool gram_solve(const RowMatrix& j, const Eigen::VectorXd& rhs, Eigen::VectorXd& y) {
   // Kept per thread (reallocated only when the row count changes): this runs several times
   // per step of the active-set solver.
   thread_local Eigen::MatrixXd gram;
   thread_local Eigen::LLT<Eigen::MatrixXd> llt;
   gram.noalias() = j * j.transpose();
   llt.compute(gram);
-  if (llt.info() != Eigen::Success) return std::nullopt;
-  Eigen::VectorXd y = llt.solve(rhs);
-  if (!y.allFinite()) return std::nullopt;
-  return y;
+  if (llt.info() != Eigen::Success) return false;
+  y = llt.solve(rhs);
+  return y.allFinite();
 }
 
 // The minimum-norm solution of J v = rhs: v = J^T (J J^T)^-1 rhs, or by complete orthogonal
-// decomposition of J when the Gram matrix fails.
-Eigen::VectorXd min_norm_solve(const RowMatrix& j, const Eigen::VectorXd& rhs) {
-  if (const auto y = gram_solve(j, rhs)) return j.transpose() * *y;
-  return j.completeOrthogonalDecomposition().solve(rhs);
+// decomposition of J when the Gram matrix fails; into `v` (kept by the restore and the
+// descent's return onto the rows, which take it at every step).
+void min_norm_solve(const RowMatrix& j, const Eigen::VectorXd& rhs, Eigen::VectorXd& v) {
+  thread_local Eigen::VectorXd y;
+  if (gram_solve(j, rhs, y)) {
+    v.noalias() = j.transpose() * y;
+    return;
+  }
+  v = j.completeOrthogonalDecomposition().solve(rhs);
 }
 
-// The minimum-norm Newton step onto the rows, min_norm_solve(j, -g), into `out` without
-// allocating (work space kept per thread: the restore and the descent's return onto the rows
-// take it at every step, and allocation was a tenth of an FS design). The same values:
-// -J^T (J J^T)^-1 g is min_norm_solve's J^T (J J^T)^-1 (-g) with the sign moved, exact in
-// floating point.
+Eigen::VectorXd min_norm_solve(const RowMatrix& j, const Eigen::VectorXd& rhs) {
+  Eigen::VectorXd v;
+  min_norm_solve(j, rhs, v);
+  return v;
+}
+
+// The minimum-norm Newton step onto the rows, min_norm_solve(j, -g), into `out` without the
+// temporary -g: the solve of g negated (exactly the same values, the solves being linear and
+// floating point symmetric in sign).
 void min_norm_step(const RowMatrix& j, const Eigen::VectorXd& g, Eigen::VectorXd& out) {
-  thread_local Eigen::MatrixXd gram;
-  thread_local Eigen::LLT<Eigen::MatrixXd> llt;
-  thread_local Eigen::VectorXd y;
-  gram.noalias() = j * j.transpose();
-  llt.compute(gram);
-  if (llt.info() == Eigen::Success) {
-    y = llt.solve(g);
-    if (y.allFinite()) {
-      out.noalias() = -(j.transpose() * y);
-      return;
-    }
-  }
-  out = j.completeOrthogonalDecomposition().solve(-g);
+  min_norm_solve(j, g, out);
+  out = -out;
 }
 
 // The least-squares multipliers of min tau_n on the rows: mu minimising |grad_f + J^T mu|,
 // i.e. (J J^T) mu = -J grad_f, or by complete orthogonal decomposition of J^T when the Gram
 // matrix fails.
 Eigen::VectorXd least_squares_multipliers(const RowMatrix& j, const Eigen::VectorXd& grad_f) {
-  if (auto mu = gram_solve(j, -(j * grad_f))) return std::move(*mu);
+  Eigen::VectorXd mu;
+  if (gram_solve(j, -(j * grad_f), mu)) return mu;
   return j.transpose().completeOrthogonalDecomposition().solve(-grad_f);
 }
 
