@@ -100,14 +100,21 @@ std::vector<Case> two_mode_cases() {
   return c;
 }
 
-// The SI grid with the given solver; *fast counts the designs the active-set path answered.
-std::vector<Case> si_cases(quell::shaping::BandSolver solver, int* fast) {
+// The SI bench grid: (I, zeta, V) at 1 Hz, 30 designs.
+template <class Design>
+std::vector<Case> on_si_grid(Design design) {
   std::vector<Case> c;
   for (double I : {0.05, 0.2, 0.3, 0.5, 0.8})
     for (double z : {0.0, 0.05, 0.1})
-      for (double v : {0.03, 0.05})
-        c.push_back(counted([=] { return quell::shaping::solve_si(1.0, z, v, I, solver); }, fast));
+      for (double v : {0.03, 0.05}) c.push_back([=] { return design(I, z, v); });
   return c;
+}
+
+// The SI grid with the given solver; *fast counts the designs the active-set path answered.
+std::vector<Case> si_cases(quell::shaping::BandSolver solver, int* fast) {
+  return on_si_grid([solver, fast](double I, double z, double v) {
+    return counted([=] { return quell::shaping::solve_si(1.0, z, v, I, solver); }, fast)();
+  });
 }
 
 // The FS grid with the given solver; *fast counts the designs the active-set path answered.
@@ -213,16 +220,11 @@ void BM_Design_Si_Slsqp(benchmark::State& s) {
 // table, no SLSQP fallback; it answers all 30): the baseline of the table's warm starts.
 void BM_Design_Si_ColdStart(benchmark::State& s) {
   int fast = 0;
-  std::vector<Case> c;
-  for (double I : {0.05, 0.2, 0.3, 0.5, 0.8})
-    for (double z : {0.0, 0.05, 0.1})
-      for (double v : {0.03, 0.05})
-        c.push_back([=, &fast] {
-          const bool ok = quell::shaping::si_fast_active_set(z, v, I).has_value();
-          fast += ok ? 1 : 0;
-          return ok;
-        });
-  run_grid(s, c);
+  run_grid(s, on_si_grid([&fast](double I, double z, double v) {
+             const bool ok = quell::shaping::si_fast_active_set(z, v, I).has_value();
+             fast += ok ? 1 : 0;
+             return ok;
+           }));
   set_fast_share(s, fast, 30);
 }
 // "fast_share": the fraction of the 6 designs the active-set path answered (per iteration).

@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "quell/core/units.hpp"
@@ -777,11 +778,16 @@ BandSolver parse_band_solver(std::string_view name) {
 
 namespace {
 
-// The SI checks of solve_si and si_fast_active_set.
+// The SI checks of solve_si and the si_table.hpp entries.
 void check_si(const char* where, double zeta, double vtol, double insensitivity) {
   require_damping(where, "zeta", zeta);
   require_in_range(where, "vtol", vtol, 0.0, false, 0.25, true);
   require_in_range(where, "insensitivity", insensitivity, 0.0, false, 1.5, true);
+}
+
+// The SI band [lo, hi] as ratios to f_m: (1 -+ I / 2), the report's convention.
+std::pair<double, double> si_band(double insensitivity) {
+  return {1.0 - insensitivity / 2, 1.0 + insensitivity / 2};
 }
 
 // The first impulse count tried: the report's tree (Eq. 32), which holds for V = 0.05 and
@@ -849,9 +855,8 @@ std::optional<SiActiveSet> si_fast_active_set(double zeta, double vtol, double i
   WidestBands bands(vtol, true);
   const int first = si_first_count(insensitivity, zeta, vtol, bands);
   SiActiveSet record;
-  if (!si_fast_cold(1.0, zeta, vtol, 1.0 - insensitivity / 2, 1.0 + insensitivity / 2, first, bands,
-                    &record))
-    return std::nullopt;
+  const auto [lo, hi] = si_band(insensitivity);
+  if (!si_fast_cold(1.0, zeta, vtol, lo, hi, first, bands, &record)) return std::nullopt;
   return record;
 }
 
@@ -863,9 +868,8 @@ std::optional<SiActiveSet> si_fast_active_set_from(const SiActiveSet& start, dou
     fail_input(kWhere, "start.impulses has " + std::to_string(start.impulses.size()) +
                            " impulses; a start needs 2..8");
   SiActiveSet record;
-  if (!si_from_set(start, 1.0, zeta, vtol, 1.0 - insensitivity / 2, 1.0 + insensitivity / 2,
-                   &record))
-    return std::nullopt;
+  const auto [lo, hi] = si_band(insensitivity);
+  if (!si_from_set(start, 1.0, zeta, vtol, lo, hi, &record)) return std::nullopt;
   return record;
 }
 
@@ -874,7 +878,7 @@ Expected<BandShaper> solve_si(double frequency_hz, double zeta, double vtol, dou
   constexpr const char* kWhere = "shaping::solve_si";
   require_positive(kWhere, "frequency_hz", frequency_hz, "Hz");
   check_si(kWhere, zeta, vtol, insensitivity);
-  const double lo = 1.0 - insensitivity / 2, hi = 1.0 + insensitivity / 2;
+  const auto [lo, hi] = si_band(insensitivity);
   WidestBands bands(vtol, true), slsqp_bands(vtol, false);
   std::optional<BandShaper> best;
   std::string reasons;

@@ -113,6 +113,7 @@ std::vector<SiActiveSet> si_table_starts(double zeta, double vtol, double insens
     if (g == groups.end()) {
       Group fresh;
       fresh.sum = *c;
+      fresh.sum.continued = false;  // a start, not a node
       for (Impulse& im : fresh.sum.impulses) im = {0.0, 0.0};
       for (double& h : fresh.sum.humps) h = 0.0;
       groups.push_back(std::move(fresh));

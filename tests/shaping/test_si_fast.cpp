@@ -148,6 +148,18 @@ TEST(ActiveSet, RejectsMalformedProblems) {
   p.watch = {{1.1, 0.0, 0.0}};
   EXPECT_THAT([&] { (void)qs::solve_min_length_active(p, 1.0, 0.0, start); },
               ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("watch.level")));
+  p.watch.clear();
+  p.restore_steps = -1;
+  EXPECT_THAT(
+      [&] { (void)qs::solve_min_length_active(p, 1.0, 0.0, start); },
+      ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("restore_steps")));
+  // Through solve_active_set too (3 rows for 5 unknowns: the minimum-length solver).
+  p.equalities.impulses = 3;
+  p.equalities.at_model = qs::ModelCondition::kZero;
+  p.at_level.clear();
+  qs::SquareState three;
+  three.impulses = {{0.0, 0.25}, {0.5, 0.5}, {1.0, 0.25}};
+  EXPECT_THROW((void)qs::solve_active_set(p, 1.0, 0.0, three), std::invalid_argument);
 }
 
 TEST(ActiveSet, WatchedLimitBlocksTheDescent) {

@@ -11,7 +11,6 @@
 
 #include "quell/shaping/analysis.hpp"
 #include "quell/shaping/band.hpp"
-#include "quell/shaping/constrained.hpp"
 #include "quell/shaping/si_table.hpp"
 
 namespace qs = quell::shaping;
@@ -224,14 +223,4 @@ TEST(SiTable, BenchGridSettlesFromTheTable) {
         warm += a->warm_start ? 1 : 0;
       }
   EXPECT_GE(warm, 27);
-}
-
-TEST(SiTable, RestoreStepsAreValidated) {
-  qs::ActiveSetProblem p;
-  p.equalities.impulses = 3;  // 3 rows, 5 unknowns: the minimum-length solver
-  p.equalities.at_model = qs::ModelCondition::kZero;
-  p.restore_steps = -1;
-  qs::SquareState st;
-  st.impulses = {{0.0, 0.25}, {0.5, 0.5}, {1.0, 0.25}};
-  EXPECT_THROW((void)qs::solve_active_set(p, 1.0, 0.0, st), std::invalid_argument);
 }
