@@ -1,7 +1,7 @@
 quell_add_module(shaping
   SOURCES src/impulse_sequence.cpp src/analysis.cpp src/closed_form.cpp src/square_solver.cpp src/hump_ei.cpp src/negative.cpp src/multi_mode.cpp src/lowpass.cpp
           src/design.cpp src/apply.cpp
-          src/constrained.cpp
+          src/constrained.cpp src/dense_qp.cpp
           src/band.cpp
           src/si_table.cpp
           src/cap.cpp

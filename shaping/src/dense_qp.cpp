@@ -1,0 +1,185 @@
+#include "quell/shaping/dense_qp.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+
+#include "quell/core/validate.hpp"
+
+namespace quell::shaping {
+
+namespace {
+
+void require_all_finite(const char* where, const char* name, const Eigen::MatrixXd& m) {
+  if (!m.allFinite()) fail_input(where, std::string(name) + " has an entry that is not finite");
+}
+
+}  // namespace
+
+Expected<DenseQpSolution> solve_dense_qp(const Eigen::MatrixXd& g, const Eigen::VectorXd& a,
+                                         const Eigen::MatrixXd& ce, const Eigen::VectorXd& de,
+                                         const Eigen::MatrixXd& ci, const Eigen::VectorXd& di) {
+  constexpr const char* kWhere = "shaping::solve_dense_qp";
+  const Eigen::Index m = g.rows();
+  auto size = [](Eigen::Index r, Eigen::Index c) {
+    return std::to_string(r) + " x " + std::to_string(c);
+  };
+  if (g.cols() != m || a.size() != m)
+    fail_input(kWhere, "G is " + size(g.rows(), g.cols()) + " and a has " +
+                           std::to_string(a.size()) + " entries; G must be square, a its size");
+  if ((ce.rows() > 0 && ce.cols() != m) || ce.rows() != de.size())
+    fail_input(kWhere, "Ce is " + size(ce.rows(), ce.cols()) + " and de has " +
+                           std::to_string(de.size()) + " entries; Ce needs " + std::to_string(m) +
+                           " columns and one row per entry of de");
+  if ((ci.rows() > 0 && ci.cols() != m) || ci.rows() != di.size())
+    fail_input(kWhere, "Ci is " + size(ci.rows(), ci.cols()) + " and di has " +
+                           std::to_string(di.size()) + " entries; Ci needs " + std::to_string(m) +
+                           " columns and one row per entry of di");
+  require_all_finite(kWhere, "G", g);
+  require_all_finite(kWhere, "a", a);
+  require_all_finite(kWhere, "Ce", ce);
+  require_all_finite(kWhere, "de", de);
+  require_all_finite(kWhere, "Ci", ci);
+  require_all_finite(kWhere, "di", di);
+  const Eigen::LLT<Eigen::MatrixXd> llt(g);
+  if (llt.info() != Eigen::Success)
+    fail_input(kWhere, "G is not positive definite (its Cholesky factorisation fails)");
+  const Eigen::MatrixXd g_inv = llt.solve(Eigen::MatrixXd::Identity(m, m));
+
+  // Every constraint as n^T x >= b (an equality n^T x = b), the rows scaled to unit norm so
+  // one tolerance serves all: the equalities first, then the inequalities (n = -Ci_i, b = -di_i).
+  const Eigen::Index ke = ce.rows(), ki = ci.rows();
+  Eigen::MatrixXd nn(m, ke + ki);
+  Eigen::VectorXd b(ke + ki), scale(ke + ki);
+  for (Eigen::Index i = 0; i < ke + ki; ++i) {
+    const Eigen::VectorXd row = i < ke ? Eigen::VectorXd(ce.row(i).transpose())
+                                       : Eigen::VectorXd(-ci.row(i - ke).transpose());
+    const double rhs = i < ke ? de(i) : -di(i - ke);
+    const double norm = row.norm();
+    scale(i) = norm > 0.0 ? norm : 1.0;
+    nn.col(i) = row / scale(i);
+    b(i) = rhs / scale(i);
+  }
+
+  DenseQpSolution out;
+  Eigen::VectorXd x = -g_inv * a;
+  std::vector<Eigen::Index> act;  // the active constraints (columns of nn)
+  Eigen::VectorXd u;              // their multipliers: G x + a = sum u_i n_i
+  // z = H n_p (the primal step) and r = N* n_p (the dual step) for the active set's N:
+  // N* = (N^T G^-1 N)^-1 N^T G^-1 and H = G^-1 - G^-1 N N*.
+  Eigen::VectorXd z, r;
+  auto directions = [&](Eigen::Index p) {
+    const Eigen::VectorXd gn = g_inv * nn.col(p);
+    const auto q = static_cast<Eigen::Index>(act.size());
+    if (q == 0) {
+      z = gn;
+      r.resize(0);
+      return;
+    }
+    Eigen::MatrixXd na(m, q);
+    for (Eigen::Index j = 0; j < q; ++j) na.col(j) = nn.col(act[static_cast<std::size_t>(j)]);
+    const Eigen::MatrixXd gna = g_inv * na;
+    r = (na.transpose() * gna).ldlt().solve(na.transpose() * gn);
+    z = gn - gna * r;
+  };
+  auto dependent = [&](Eigen::Index p) {
+    // n_p in the span of the active normals: its curvature along z is rounding.
+    return z.dot(nn.col(p)) <= 1e-12 * nn.col(p).dot(g_inv * nn.col(p));
+  };
+  const double tol = 1e-11;
+  const int max_steps = 10 * static_cast<int>(m + ke + ki);
+
+  for (Eigen::Index p = 0; p < ke; ++p) {
+    directions(p);
+    const double s = nn.col(p).dot(x) - b(p);
+    if (dependent(p)) {
+      if (std::abs(s) > tol * (1.0 + x.lpNorm<Eigen::Infinity>()))
+        return no_solution("the equalities are inconsistent (equality " + std::to_string(p) +
+                           " contradicts the ones before it)");
+      continue;
+    }
+    const double t = -s / z.dot(nn.col(p));
+    x += t * z;
+    if (u.size() > 0) u -= t * r;
+    act.push_back(p);
+    u.conservativeResize(u.size() + 1);
+    u(u.size() - 1) = t;
+    ++out.steps;
+  }
+
+  for (;;) {
+    // The most violated inequality.
+    Eigen::Index p = -1;
+    double worst = -tol * (1.0 + x.lpNorm<Eigen::Infinity>());
+    for (Eigen::Index i = ke; i < ke + ki; ++i) {
+      if (std::find(act.begin(), act.end(), i) != act.end()) continue;
+      const double s = nn.col(i).dot(x) - b(i);
+      if (s < worst) {
+        worst = s;
+        p = i;
+      }
+    }
+    if (p < 0) break;
+    double up = 0.0;  // p's multiplier as it joins
+    for (;;) {
+      if (++out.steps > max_steps)
+        return no_solution("the active set did not settle within " + std::to_string(max_steps) +
+                           " steps");
+      directions(p);
+      // The dual step's limit: the first active inequality whose multiplier reaches zero.
+      double t1 = std::numeric_limits<double>::infinity();
+      std::size_t leave = act.size();
+      for (std::size_t j = 0; j < act.size(); ++j)
+        if (act[j] >= ke && r(static_cast<Eigen::Index>(j)) > 0.0) {
+          const double t = u(static_cast<Eigen::Index>(j)) / r(static_cast<Eigen::Index>(j));
+          if (t < t1) {
+            t1 = t;
+            leave = j;
+          }
+        }
+      const bool dep = dependent(p);
+      if (dep && leave == act.size())
+        return no_solution("the constraints are inconsistent (inequality " +
+                           std::to_string(p - ke) + " cannot be met with the others)");
+      const double s = nn.col(p).dot(x) - b(p);
+      const double t2 = dep ? std::numeric_limits<double>::infinity() : -s / z.dot(nn.col(p));
+      const double t = std::min(t1, t2);
+      if (!dep) x += t * z;
+      if (u.size() > 0) u -= t * r;
+      up += t;
+      if (t2 <= t1) {
+        act.push_back(p);
+        u.conservativeResize(u.size() + 1);
+        u(u.size() - 1) = up;
+        break;
+      }
+      // An inequality leaves (its multiplier is zero); p is tried again against the rest.
+      act.erase(act.begin() + static_cast<std::ptrdiff_t>(leave));
+      Eigen::VectorXd kept(u.size() - 1);
+      for (Eigen::Index j = 0, k = 0; j < u.size(); ++j)
+        if (j != static_cast<Eigen::Index>(leave)) kept(k++) = u(j);
+      u = kept;
+    }
+  }
+
+  out.x = x;
+  out.eq_multipliers = Eigen::VectorXd::Zero(ke);
+  out.ineq_multipliers = Eigen::VectorXd::Zero(ki);
+  for (std::size_t j = 0; j < act.size(); ++j) {
+    const Eigen::Index c = act[j];
+    const double v = u(static_cast<Eigen::Index>(j)) / scale(c);
+    if (c < ke) {
+      out.eq_multipliers(c) = -v;
+    } else {
+      out.ineq_multipliers(c - ke) = std::max(0.0, v);
+      out.active.push_back(c - ke);
+    }
+  }
+  return out;
+}
+
+}  // namespace quell::shaping
