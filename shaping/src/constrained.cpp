@@ -11,6 +11,7 @@
 #include <nlopt.hpp>
 
 #include "quell/core/validate.hpp"
+#include "quell/shaping/dense_qp.hpp"
 
 namespace quell::shaping {
 
@@ -185,33 +186,41 @@ void nlopt_inequalities(unsigned, double* out, unsigned, const double* x, double
   static_cast<Evaluator*>(data)->inequality_values(x, out, grad);
 }
 
+// The variables' bounds lo <= x <= hi (infinite where there is none).
+struct Bounds {
+  std::vector<double> lo, hi;
+};
+
 // Every constraint as g(x) (equalities: |g| -> 0; inequalities: g <= 0) with its Jacobian,
-// and the bounds as inequalities lb - x <= 0.
+// and the bounds as inequalities lo - x <= 0, then x - hi <= 0 (-inf where unbounded).
 struct AllConstraints {
   Eigen::VectorXd eq, ineq;
   RowMatrix jeq, jineq;
 };
 
 AllConstraints all_constraints(const Evaluator& ev, const Eigen::VectorXd& x,
-                               const std::vector<double>& lb) {
+                               const Bounds& bounds) {
   const auto v = static_cast<Eigen::Index>(ev.variables());
   AllConstraints a;
   a.eq.resize(static_cast<Eigen::Index>(ev.equalities));
   a.jeq.resize(a.eq.size(), v);
   ev.equality_values(x.data(), a.eq.data(), a.jeq.data());
   const auto ni = static_cast<Eigen::Index>(ev.inequalities);
-  a.ineq.resize(ni + v);
-  a.jineq = RowMatrix::Zero(ni + v, v);
+  a.ineq.resize(ni + 2 * v);
+  a.jineq = RowMatrix::Zero(ni + 2 * v, v);
   if (ni > 0) {
     RowMatrix j(ni, v);
     ev.inequality_values(x.data(), a.ineq.data(), j.data());
     a.jineq.topRows(ni) = j;
   }
+  constexpr double kNone = -std::numeric_limits<double>::infinity();
   for (Eigen::Index i = 0; i < v; ++i) {
-    a.ineq(ni + i) = std::isfinite(lb[static_cast<std::size_t>(i)])
-                         ? lb[static_cast<std::size_t>(i)] - x(i)
-                         : -std::numeric_limits<double>::infinity();
+    const double lo = bounds.lo[static_cast<std::size_t>(i)];
+    const double hi = bounds.hi[static_cast<std::size_t>(i)];
+    a.ineq(ni + i) = std::isfinite(lo) ? lo - x(i) : kNone;
     a.jineq(ni + i, i) = -1.0;
+    a.ineq(ni + v + i) = std::isfinite(hi) ? x(i) - hi : kNone;
+    a.jineq(ni + v + i, i) = 1.0;
   }
   return a;
 }
@@ -224,15 +233,14 @@ double violation(const AllConstraints& a) {
 
 // Minimum-norm Newton on the equalities and the active inequalities: the point moves as little
 // as possible onto the manifold where they hold exactly.
-void polish(const Evaluator& ev, Eigen::VectorXd& x, const std::vector<double>& lb,
-            double active_within) {
+void polish(const Evaluator& ev, Eigen::VectorXd& x, const Bounds& bounds, double active_within) {
   const double kActive = active_within;
-  const AllConstraints a0 = all_constraints(ev, x, lb);
+  const AllConstraints a0 = all_constraints(ev, x, bounds);
   std::vector<Eigen::Index> active;
   for (Eigen::Index i = 0; i < a0.ineq.size(); ++i)
     if (a0.ineq(i) > -kActive) active.push_back(i);
   for (int it = 0; it < 8; ++it) {
-    const AllConstraints a = all_constraints(ev, x, lb);
+    const AllConstraints a = all_constraints(ev, x, bounds);
     const auto rows = a.eq.size() + static_cast<Eigen::Index>(active.size());
     RowMatrix j(rows, x.size());
     Eigen::VectorXd g(rows);
@@ -332,6 +340,52 @@ void check_free_amplitude_problem(const char* where, double frequency_hz, double
   }
 }
 
+// The evaluator of a checked problem from `start` (the packed unknowns' times and ratios kept
+// when least squares fixes the times).
+Evaluator evaluator_of(const char* where, const ConstrainedProblem& problem, double frequency_hz,
+                       double zeta, const SquareState& start) {
+  const SquareProblem& eqp = problem.equalities;
+  Evaluator ev;
+  ev.problem = &problem;
+  ev.zeta = zeta;
+  ev.n = eqp.impulses;
+  ev.unknowns = unknown_count(eqp);
+  ev.equalities = equation_count(eqp);
+  ev.fixed_times = problem.objective == Objective::kLeastSquares;
+  ev.fixed = pack_state(eqp, start, frequency_hz);
+  ev.limit_vectors = vector_problem(ev.n, problem.limits);
+  ev.sample_vectors = vector_problem(ev.n, problem.samples);
+  ev.inequalities =
+      problem.limits.size() + (problem.peak ? 2 * (ev.n - 1) : 0) + (ev.fixed_times ? 0 : ev.n - 2);
+  if (problem.zeros_around_mode && (eqp.free_zeros != 2 || ev.fixed_times))
+    fail_input(where, "zeros_around_mode needs two free zero ratios (free_zeros = " +
+                          std::to_string(eqp.free_zeros) + ") and free times");
+  if (!ev.fixed_times && ev.equalities > ev.variables())
+    fail_input(where, "the problem has " + std::to_string(ev.equalities) +
+                          " equality constraints for " + std::to_string(ev.variables()) +
+                          " unknowns");
+  return ev;
+}
+
+// The variables' bounds: amplitudes >= 0 when positive, tau_2..tau_n >= 0, zero and hump
+// ratios >= 1e-3, and with zeros_around_mode the first zero ratio <= 1 <= the second.
+Bounds bounds_of(const Evaluator& ev) {
+  const std::size_t nv = ev.variables();
+  Bounds b{std::vector<double>(nv, -std::numeric_limits<double>::infinity()),
+           std::vector<double>(nv, std::numeric_limits<double>::infinity())};
+  if (ev.problem->positive)
+    for (std::size_t i = 0; i < ev.n; ++i) b.lo[i] = 0.0;
+  if (!ev.fixed_times) {
+    for (std::size_t i = ev.n; i < 2 * ev.n - 1; ++i) b.lo[i] = 0.0;
+    for (std::size_t i = 2 * ev.n - 1; i < nv; ++i) b.lo[i] = 1e-3;  // zero and hump ratios
+    if (ev.problem->zeros_around_mode) {
+      b.hi[2 * ev.n - 1] = 1.0;
+      b.lo[2 * ev.n] = 1.0;
+    }
+  }
+  return b;
+}
+
 }  // namespace
 
 Expected<ConstrainedSolution> solve_constrained(const ConstrainedProblem& problem,
@@ -348,31 +402,17 @@ Expected<ConstrainedSolution> solve_constrained(const ConstrainedProblem& proble
     require_damping(kWhere, "samples.zeta", l.zeta);
   }
 
-  Evaluator ev;
-  ev.problem = &problem;
-  ev.zeta = zeta;
-  ev.n = eqp.impulses;
-  ev.unknowns = unknown_count(eqp);
-  ev.equalities = equation_count(eqp);
-  ev.fixed_times = problem.objective == Objective::kLeastSquares;
-  ev.fixed = pack_state(eqp, start, frequency_hz);
-  ev.limit_vectors = vector_problem(ev.n, problem.limits);
-  ev.sample_vectors = vector_problem(ev.n, problem.samples);
-  ev.inequalities =
-      problem.limits.size() + (problem.peak ? 2 * (ev.n - 1) : 0) + (ev.fixed_times ? 0 : ev.n - 2);
+  Evaluator ev = evaluator_of(kWhere, problem, frequency_hz, zeta, start);
   const std::size_t nv = ev.variables();
-  if (!ev.fixed_times && ev.equalities > nv)
-    fail_input(kWhere, "the problem has " + std::to_string(ev.equalities) +
-                           " equality constraints for " + std::to_string(nv) + " unknowns");
-
-  std::vector<double> lb(nv, -std::numeric_limits<double>::infinity());
+  const Bounds bounds = bounds_of(ev);
   // A verified point becomes the solution (bounds met to rounding are met).
   auto finish = [&](Eigen::VectorXd xv, double worst) -> Expected<ConstrainedSolution> {
     if (!(worst <= 1e-10))
       return no_solution("no point meets every constraint (largest violation " +
                          format_number(worst) + ")");
     for (Eigen::Index i = 0; i < xv.size(); ++i)
-      xv(i) = std::max(xv(i), lb[static_cast<std::size_t>(i)]);
+      xv(i) = std::clamp(xv(i), bounds.lo[static_cast<std::size_t>(i)],
+                         bounds.hi[static_cast<std::size_t>(i)]);
     ConstrainedSolution sol;
     sol.objective = ev.objective(xv.data(), nullptr);
     sol.max_violation = std::max(0.0, worst);
@@ -380,23 +420,17 @@ Expected<ConstrainedSolution> solve_constrained(const ConstrainedProblem& proble
     sol.state = unpack_state(eqp, ev.full(xv.data()), frequency_hz);
     return sol;
   };
-  std::vector<double> ub(nv, std::numeric_limits<double>::infinity());
-  if (problem.positive)
-    for (std::size_t i = 0; i < ev.n; ++i) lb[i] = 0.0;
-  if (!ev.fixed_times) {
-    for (std::size_t i = ev.n; i < 2 * ev.n - 1; ++i) lb[i] = 0.0;
-    for (std::size_t i = 2 * ev.n - 1; i < nv; ++i) lb[i] = 1e-3;  // zero and hump ratios
-  }
   if (ev.fixed_times && problem.positive && problem.limits.empty() && !problem.peak &&
       ev.equalities == 1 && !problem.force_slsqp) {
-    if (auto a = least_squares_qp(ev)) return finish(*a, violation(all_constraints(ev, *a, lb)));
+    if (auto a = least_squares_qp(ev))
+      return finish(*a, violation(all_constraints(ev, *a, bounds)));
   }
   std::vector<double> x(ev.fixed.begin(), ev.fixed.begin() + static_cast<std::ptrdiff_t>(nv));
-  for (std::size_t i = 0; i < nv; ++i) x[i] = std::max(x[i], lb[i]);
+  for (std::size_t i = 0; i < nv; ++i) x[i] = std::clamp(x[i], bounds.lo[i], bounds.hi[i]);
 
   nlopt::opt opt(nlopt::LD_SLSQP, static_cast<unsigned>(nv));
-  opt.set_lower_bounds(lb);
-  opt.set_upper_bounds(ub);
+  opt.set_lower_bounds(bounds.lo);
+  opt.set_upper_bounds(bounds.hi);
   opt.set_min_objective(nlopt_objective, &ev);
   if (ev.equalities > 0)
     opt.add_equality_mconstraint(nlopt_equalities, &ev, std::vector<double>(ev.equalities, 1e-13));
@@ -430,8 +464,8 @@ Expected<ConstrainedSolution> solve_constrained(const ConstrainedProblem& proble
   Eigen::VectorXd polished;
   for (const double active : {1e-7, 1e-5, 1e-3}) {
     Eigen::VectorXd trial = xv;
-    polish(ev, trial, lb, active);
-    const double w = violation(all_constraints(ev, trial, lb));
+    polish(ev, trial, bounds, active);
+    const double w = violation(all_constraints(ev, trial, bounds));
     if (w < worst) {
       worst = w;
       polished = trial;
@@ -517,6 +551,31 @@ struct ActiveRows {
   Eigen::VectorXd lv, lw, trial;
   RowMatrix lj;
   Eigen::MatrixXd hl;
+
+  // The Hessian of mu^T g (tau_n is linear) at x, whose rows' Jacobian is `jac`: analytic
+  // (hessian), or, for equations the analytic Hessian does not cover (has_analytic_hessian
+  // false), forward differences of J^T mu (m row evaluations, counted in `evaluations`).
+  void lagrangian_hessian(bool analytic, const Eigen::VectorXd& x, const Eigen::VectorXd& mu,
+                          const RowMatrix& jac, Eigen::MatrixXd& hs, int& evaluations) {
+    if (analytic) {
+      hessian(x, mu, hs);
+      return;
+    }
+    const auto mm = static_cast<Eigen::Index>(m);
+    hs.resize(mm, mm);
+    const Eigen::VectorXd jt_mu = jac.transpose() * mu;
+    for (Eigen::Index c = 0; c < mm; ++c) {
+      Eigen::VectorXd xp = x;
+      const double h = 1e-7 * std::max(1.0, std::abs(x(c)));
+      xp(c) += h;
+      eval(xp, fd_g, fd_jac);
+      ++evaluations;
+      hs.col(c) = (fd_jac.transpose() * mu - jt_mu) / h;
+    }
+    hs = (0.5 * (hs + hs.transpose())).eval();
+  }
+  Eigen::VectorXd fd_g;
+  RowMatrix fd_jac;
 
   // Backtracking on |g| along `step` from x (halving from 1 down to 1e-3): the first lambda
   // whose point has finite rows with |g| below `norm0`, or 0 when none does. The rows at
@@ -695,22 +754,7 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
   Eigen::MatrixXd hs(m, m);
   const bool analytic = has_analytic_hessian(eqp);
   auto lagrangian_hessian = [&] {
-    // Hessian of mu^T g (tau_n is linear): analytic, or (equations the analytic Hessian does
-    // not cover) forward differences of J^T mu.
-    if (analytic) {
-      ar.hessian(x, mu, hs);
-      return;
-    }
-    const Eigen::VectorXd jt_mu = jac.transpose() * mu;
-    for (Eigen::Index c = 0; c < m; ++c) {
-      Eigen::VectorXd xp = x;
-      const double h = 1e-7 * std::max(1.0, std::abs(x(c)));
-      xp(c) += h;
-      ar.eval(xp, gp, jp);
-      ++sol.jacobian_evaluations;
-      hs.col(c) = (jp.transpose() * mu - jt_mu) / h;
-    }
-    hs = (0.5 * (hs + hs.transpose())).eval();
+    ar.lagrangian_hessian(analytic, x, mu, jac, hs, sol.jacobian_evaluations);
   };
   // Minimum-norm Newton from xt onto the rows (gt, jt its rows on return): true when
   // |g| <= 1e-13 within 8 steps; false as soon as a step fails to halve |g| (Newton that close
@@ -937,6 +981,268 @@ Expected<ActiveSetSolution> solve_active_set(const ActiveSetProblem& problem, do
   sol.multipliers.assign(mu.data(), mu.data() + m);
   sol.state = unpack_state(eqp, std::vector<double>(x.data(), x.data() + m), frequency_hz);
   return sol;
+}
+
+Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, double frequency_hz,
+                                           double zeta, const SquareState& start,
+                                           int max_iterations) {
+  constexpr const char* kWhere = "shaping::solve_min_length_sqp";
+  const SquareProblem& eqp = problem.equalities;
+  check_free_amplitude_problem(kWhere, frequency_hz, zeta, eqp, problem.limits, "limits");
+  if (problem.peak) require_positive(kWhere, "peak", *problem.peak);
+  if (problem.objective != Objective::kMinLength)
+    fail_input(kWhere, "objective must be kMinLength (least squares has its own solver)");
+  require_in_range(kWhere, "max_iterations", max_iterations, 1, true, 1000, true);
+  const Evaluator ev = evaluator_of(kWhere, problem, frequency_hz, zeta, start);
+  const Bounds lb = bounds_of(ev);
+  const auto m = static_cast<Eigen::Index>(ev.variables());
+  const auto last = static_cast<Eigen::Index>(2 * ev.n - 2);  // tau_n's column
+  const auto ke = static_cast<Eigen::Index>(ev.equalities);
+  const auto kl = static_cast<Eigen::Index>(problem.limits.size());
+  if (ke >= m)
+    fail_input(kWhere, "the problem has " + std::to_string(ke) + " equality constraints for " +
+                           std::to_string(m) + " unknowns; minimum length needs fewer");
+  // The rows whose curvature the Lagrangian carries (the equalities and the limits, in
+  // ActiveRows' order and form); partial sums, ordered times and bounds are linear.
+  ActiveSetProblem curved;
+  curved.equalities = eqp;
+  curved.at_level = problem.limits;
+  ActiveRows ar = rows_of(curved, zeta);
+  const bool analytic = has_analytic_hessian(eqp);
+
+  Eigen::VectorXd x(m);
+  for (Eigen::Index i = 0; i < m; ++i)
+    x(i) = std::clamp(ev.fixed[static_cast<std::size_t>(i)], lb.lo[static_cast<std::size_t>(i)],
+                      lb.hi[static_cast<std::size_t>(i)]);
+  SqpSolution out;
+  // The finite inequality rows of all_constraints (bounds of -inf are no rows).
+  auto finite_rows = [](const AllConstraints& a) {
+    std::vector<Eigen::Index> rows;
+    for (Eigen::Index i = 0; i < a.ineq.size(); ++i)
+      if (std::isfinite(a.ineq(i))) rows.push_back(i);
+    return rows;
+  };
+  auto violation_sum = [&](const AllConstraints& a) {
+    double v = a.eq.lpNorm<1>();
+    for (Eigen::Index i = 0; i < a.ineq.size(); ++i)
+      if (std::isfinite(a.ineq(i))) v += std::max(0.0, a.ineq(i));
+    return v;
+  };
+  AllConstraints at = all_constraints(ev, x, lb);
+  ++out.evaluations;
+  Eigen::VectorXd curved_mu = Eigen::VectorXd::Zero(ke + kl);
+  Eigen::MatrixXd w(m, m);
+  Eigen::VectorXd grad_f = Eigen::VectorXd::Zero(m);
+  grad_f(last) = 1.0;
+  Eigen::VectorXd g_rows;
+  RowMatrix j_rows;
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(m);
+  double rho = 1.0;
+  // The longest step in the packed unknowns: a limit at a high mode r turns its phasor by
+  // r times a time step, and the linearisation holds only so far (0.5 lost the report's
+  // 7 Hz example and settled fewer random requests than 0.25).
+  constexpr double kMaxStep = 0.25;
+  Eigen::HouseholderQR<Eigen::MatrixXd> qr_e(m, ke);
+  Eigen::MatrixXd q_e(m, m);
+  std::vector<Eigen::Index> held_rows;  // the inequalities (rows of `at`) the last QP held
+  double radius = kMaxStep;
+  int crawling = 0;
+  std::vector<double> violations;  // violation_sum at each iterate
+  for (int it = 0; it < max_iterations; ++it) {
+    ++out.iterations;
+    // The Lagrangian's Hessian W at x (none before the first multipliers).
+    if (it == 0) {
+      w.setZero();
+    } else {
+      if (!analytic) {
+        ar.eval(x, g_rows, j_rows);
+        ++out.evaluations;
+      }
+      ar.lagrangian_hessian(analytic, x, curved_mu, j_rows, w, out.evaluations);
+    }
+    // The equalities eliminated: d = d_p + Z y, with d_p their minimum-norm step
+    // (J_E d_p = -c_E) and Z an orthonormal basis of J_E's null space (QR of J_E^T = Q R).
+    qr_e.compute(at.jeq.transpose());
+    q_e = qr_e.householderQ();
+    const Eigen::MatrixXd& q = q_e;
+    const Eigen::MatrixXd r_e =
+        qr_e.matrixQR().topLeftCorner(ke, ke).triangularView<Eigen::Upper>();
+    const double r_max = ke > 0 ? r_e.diagonal().cwiseAbs().maxCoeff() : 1.0;
+    if (ke > 0 && !(r_e.diagonal().cwiseAbs().minCoeff() > 1e-12 * r_max))
+      return no_solution("the equalities' Jacobian is rank deficient at the point");
+    const Eigen::MatrixXd y_basis = q.leftCols(ke), z = q.rightCols(m - ke);
+    const Eigen::VectorXd d_p1 =
+        y_basis * r_e.transpose().triangularView<Eigen::Lower>().solve(-at.eq);
+    // The reduced model, convex: Z^T W Z plus sigma times the squares of the inequalities the
+    // last subproblem held (which leaves the curvature on their common null space, the one an
+    // optimum's convergence rests on, untouched), sigma raised tenfold from 0 until it is
+    // positive definite; past 1e4, its eigenvalues by magnitude, floored. The identity before
+    // the first multipliers.
+    const std::vector<Eigen::Index> rows = finite_rows(at);
+    RowMatrix held(static_cast<Eigen::Index>(held_rows.size()), m);
+    Eigen::VectorXd held_c(held.rows());
+    for (std::size_t r = 0; r < held_rows.size(); ++r) {
+      held.row(static_cast<Eigen::Index>(r)) = at.jineq.row(held_rows[r]);
+      held_c(static_cast<Eigen::Index>(r)) = at.ineq(held_rows[r]);
+    }
+    const Eigen::MatrixXd hz = z.transpose() * w * z, az = held * z;
+    Eigen::MatrixXd h_r;
+    double sigma = 0.0;
+    bool convex = false;
+    if (it == 0) {
+      h_r = Eigen::MatrixXd::Identity(m - ke, m - ke);
+      convex = true;
+    }
+    for (; !convex && sigma <= 1e4; sigma = sigma == 0.0 ? 1.0 : 10.0 * sigma) {
+      h_r = hz + sigma * az.transpose() * az;
+      const Eigen::LLT<Eigen::MatrixXd> llt(h_r);
+      if (llt.info() == Eigen::Success && llt.matrixL().toDenseMatrix().diagonal().minCoeff() >
+                                              1e-6 * std::sqrt(h_r.diagonal().maxCoeff()))
+        convex = true;
+      if (convex) break;
+    }
+    if (!convex) {
+      sigma = 0.0;
+      es.compute(hz);
+      if (es.info() != Eigen::Success) return no_solution("the reduced Hessian has no eigenvalues");
+      Eigen::VectorXd lam = es.eigenvalues().cwiseAbs();
+      lam = lam.cwiseMax(std::max(1e-3 * lam.maxCoeff(), 1e-6));
+      h_r = es.eigenvectors() * lam.asDiagonal() * es.eigenvectors().transpose();
+    }
+    // The subproblem with the linearisations relaxed by theta (the equalities' and the violated
+    // inequalities' residuals scaled by it): at theta = 1 the SQP step; where that is
+    // inconsistent (far from the constraints the linearised limits and partial sums can
+    // contradict each other), theta halved up to five times (Powell's relaxation: d = 0 meets
+    // the constraints at theta = 0).
+    Eigen::VectorXd d_p;
+    double theta = 1.0;
+    std::optional<DenseQpSolution> qp;
+    std::string inconsistent;
+    for (int relax = 0; relax < 6 && !qp; ++relax, theta *= 0.5) {
+      d_p = theta * d_p1;
+      const Eigen::VectorXd g_r =
+          z.transpose() * (w * d_p + grad_f) + sigma * az.transpose() * (held * d_p + held_c);
+      Eigen::MatrixXd ci(static_cast<Eigen::Index>(rows.size()), m - ke);
+      Eigen::VectorXd di(static_cast<Eigen::Index>(rows.size()));
+      for (std::size_t r = 0; r < rows.size(); ++r) {
+        const double c = at.ineq(rows[r]);
+        ci.row(static_cast<Eigen::Index>(r)) = at.jineq.row(rows[r]) * z;
+        di(static_cast<Eigen::Index>(r)) =
+            -(c > 0.0 ? theta * c : c) - at.jineq.row(rows[r]).dot(d_p);
+      }
+      auto sub = solve_dense_qp(h_r, g_r, Eigen::MatrixXd(0, m - ke), Eigen::VectorXd(0), ci, di);
+      if (sub)
+        qp = std::move(*sub);
+      else
+        inconsistent = sub.error().reason;
+    }
+    if (!qp) return no_solution("the quadratic subproblem: " + inconsistent);
+    theta *= 2.0;  // the theta of the step
+    Eigen::VectorXd d = d_p + z * qp->x;
+    // Multipliers in all_constraints' order (the rows dropped have none), and the equalities'
+    // from stationarity of the full model, J_E^T nu = -(W d + grad f + sigma A^T (A d + c_A)
+    // + J_I^T lambda), J_E^T = Q_1 R.
+    Eigen::VectorXd lambda = Eigen::VectorXd::Zero(at.ineq.size());
+    for (std::size_t r = 0; r < rows.size(); ++r)
+      lambda(rows[r]) = qp->ineq_multipliers(static_cast<Eigen::Index>(r));
+    const Eigen::VectorXd rest = w * d + grad_f + sigma * held.transpose() * (held * d + held_c) +
+                                 at.jineq.transpose() * lambda;
+    const Eigen::VectorXd nu =
+        -r_e.triangularView<Eigen::Upper>().solve(y_basis.transpose() * rest);
+    const double viol = violation_sum(at);
+    const double step_size = d.lpNorm<Eigen::Infinity>();
+    // A violation above 1e-6 that four steps have not cut by 10 %: the iteration has stalled
+    // off the constraints (where it converges, the violation falls faster than that).
+    violations.push_back(viol);
+    if (it >= 4 && viol > 1e-6 && viol > 0.9 * violations[static_cast<std::size_t>(it - 4)]) {
+      return no_solution("SQP stalled at violation " + format_number(viol));
+    }
+    // The QP's active inequalities (limits, then partial sums in all_constraints' order).
+    auto record_active = [&] {
+      out.active_limits.clear();
+      out.active_sums.clear();
+      for (const Eigen::Index r : qp->active) {
+        const Eigen::Index row = rows[static_cast<std::size_t>(r)];
+        if (row < kl) {
+          out.active_limits.push_back(static_cast<std::size_t>(row));
+        } else if (problem.peak && row < kl + 2 * static_cast<Eigen::Index>(ev.n - 1)) {
+          const Eigen::Index j = (row - kl) / 2;
+          out.active_sums.push_back(
+              {static_cast<std::size_t>(j), (row - kl) % 2 == 0 ? 1.0 : -1.0, *problem.peak});
+        }
+      }
+    };
+    if (step_size <= 1e-9 && violation(at) <= 1e-10) {
+      record_active();
+      out.state = unpack_state(eqp, ev.full(x.data()), frequency_hz);
+      out.objective = x(last);
+      out.max_violation = std::max(0.0, violation(at));
+      return out;
+    }
+    rho = std::max(
+        rho, 1.5 * std::max(nu.lpNorm<Eigen::Infinity>(), lambda.lpNorm<Eigen::Infinity>()) + 1e-3);
+    // The step held to `radius` (kMaxStep, halved to what the last line search took when it
+    // cut the step, doubled back after a full one).
+    const double held_to = step_size > radius ? radius / step_size : 1.0;
+    d *= held_to;
+    const double merit0 = x(last) + rho * viol;
+    const double slope = grad_f.dot(d) - rho * theta * viol * held_to;
+    bool accepted = false;
+    double taken = 0.0;
+    for (double alpha = 1.0; alpha > 1e-6 && !accepted; alpha *= 0.5) {
+      Eigen::VectorXd xt = x + alpha * d;
+      AllConstraints trial = all_constraints(ev, xt, lb);
+      ++out.evaluations;
+      auto merit = [&](const Eigen::VectorXd& xv, const AllConstraints& a) {
+        return xv(last) + rho * violation_sum(a);
+      };
+      bool ok = merit(xt, trial) <= merit0 + 1e-4 * alpha * slope;
+      if (!ok && alpha == 1.0) {
+        // Second-order correction: the full step brought back onto the constraints the QP
+        // held (minimum norm), against the curvature the linearisation left out.
+        const auto ka = ke + static_cast<Eigen::Index>(qp->active.size());
+        RowMatrix ja(ka, m);
+        Eigen::VectorXd ga(ka);
+        ja.topRows(ke) = trial.jeq;
+        ga.head(ke) = trial.eq;
+        for (std::size_t r = 0; r < qp->active.size(); ++r) {
+          const Eigen::Index row = rows[static_cast<std::size_t>(qp->active[r])];
+          ja.row(ke + static_cast<Eigen::Index>(r)) = trial.jineq.row(row);
+          ga(ke + static_cast<Eigen::Index>(r)) = trial.ineq(row);
+        }
+        Eigen::VectorXd corr;
+        min_norm_solve(ja, -ga, corr);
+        if (corr.allFinite()) {
+          const Eigen::VectorXd xc = xt + corr;
+          AllConstraints corrected = all_constraints(ev, xc, lb);
+          ++out.evaluations;
+          if (merit(xc, corrected) <= merit0 + 1e-4 * slope) {
+            xt = xc;
+            trial = std::move(corrected);
+            ok = true;
+          }
+        }
+      }
+      if (ok) {
+        x = xt;
+        at = std::move(trial);
+        accepted = true;
+        taken = alpha;
+      }
+    }
+    if (!accepted) return no_solution("the line search on the merit function failed");
+    radius = taken == 1.0 ? std::min(kMaxStep, 2.0 * radius) : taken * d.lpNorm<Eigen::Infinity>();
+    // A line search that keeps cutting the step to 1/16 or less makes no headway (the model is
+    // poor there): given up after three in a row.
+    crawling = taken <= 1.0 / 16 ? crawling + 1 : 0;
+    if (crawling >= 3) return no_solution("SQP crawls (three steps in a row cut to 1/16 or less)");
+    curved_mu.head(ke) = nu;
+    for (Eigen::Index j = 0; j < kl; ++j) curved_mu(ke + j) = lambda(j);
+    record_active();
+    held_rows.clear();
+    for (const Eigen::Index r : qp->active) held_rows.push_back(rows[static_cast<std::size_t>(r)]);
+  }
+  return no_solution("SQP did not converge in " + std::to_string(max_iterations) + " iterations");
 }
 
 }  // namespace quell::shaping

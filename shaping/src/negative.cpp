@@ -132,8 +132,17 @@ std::vector<double> partial_sums(const std::vector<Impulse>& imps) {
   return out;
 }
 
+// An EI's two free zeros lie on either side of the modelling frequency (ConstrainedProblem::
+// zeros_around_mode); other families have none.
+bool zeros_around_mode(const std::vector<double>& zero_ratios) {
+  return zero_ratios.empty() || (zero_ratios.size() == 2 && zero_ratios[0] > 0.0 &&
+                                 zero_ratios[0] < 1.0 && zero_ratios[1] > 1.0);
+}
+
 // Newton iterations per active set: a right set converges in a few; a wrong one is dropped.
 constexpr int kIterations = 14;
+// SQP iterations per start of the limited fast path (solve_min_length_sqp).
+constexpr int kSqpIterations = 25;
 
 // The rows of the limited negative shaper's active set beside the family's equations (always
 // held): limits at their level (indices into the limits) and partial sums at +-P.
@@ -180,8 +189,7 @@ std::optional<ActiveSetSolution> limited_active_from(const SquareProblem& family
     const auto& imps = sol->state.impulses;
     for (std::size_t i = 1; i < imps.size(); ++i)
       if (!(imps[i].time_s > imps[i - 1].time_s)) return std::nullopt;
-    for (const double r : sol->state.zero_ratios)
-      if (!(r > 0.0)) return std::nullopt;
+    if (!zeros_around_mode(sol->state.zero_ratios)) return std::nullopt;
     state = sol->state;
     // Multipliers: the family's equations, then the limits, then the partial sums.
     double worst = -1e-9;
@@ -458,10 +466,13 @@ Expected<NegativeSolution> solve_negative_limited(NegativeKind kind, double freq
   for (const ModeLimit& l : limits)
     c.limits.push_back({l.frequency_hz / frequency_hz, l.zeta, l.level});
   c.peak = peak;
+  c.zeros_around_mode = kind == NegativeKind::kEi;
   auto verified = [&](const SquareState& state, double error,
                       const char* by) -> Expected<NegativeSolution> {
     auto out = finish(p, SquareSolution{state, error, 0}, frequency_hz, zeta, peak, true);
     if (!out) return no_solution("with the vibration limits: " + out.error().reason);
+    if (!zeros_around_mode(out->zero_ratios))
+      return no_solution("with the vibration limits: the EI's zeros left the mode's sides");
     for (const double s : partial_sums(out->sequence.impulses()))
       if (s < -peak * (1 + 1e-12))
         return no_solution("with the vibration limits: a partial sum is below -P");
@@ -472,16 +483,36 @@ Expected<NegativeSolution> solve_negative_limited(NegativeKind kind, double freq
     out->solver = by;
     return out;
   };
-  std::optional<NegativeSolution> quick;  // the fast path's verified answer
-  if (solver != BandSolver::kSlsqp) {
+  // The unlimited shaper with its interior amplitudes (from the `from`-th, 0-based) scaled by
+  // k: the starts of the local solvers below.
+  auto scaled_start = [&](std::size_t from, double k) {
     SquareState start;
     start.impulses = free->sequence.impulses();
     start.zero_ratios = free->zero_ratios;
-    if (auto a = limited_active(p, c.limits, peak, frequency_hz, zeta, start))
-      if (auto out = verified(a->state, a->max_equation_error, "active-set")) {
-        if (solver == BandSolver::kFast) return out;
-        quick = std::move(*out);
-      }
+    for (std::size_t i = from; i + 1 < start.impulses.size(); ++i) start.impulses[i].amplitude *= k;
+    return start;
+  };
+  std::optional<NegativeSolution> quick;  // the fast path's verified answer
+  if (solver != BandSolver::kSlsqp) {
+    // SQP from two of SLSQP's starts (the unlimited shaper, and its interior amplitudes scaled
+    // by 0.85, from which the report's 7 Hz example reaches its shorter optimum), each point
+    // then settled on the constraints its last subproblem held by the active-set loop, which
+    // also checks the multipliers' signs; the shorter verified answer kept.
+    for (const double k : {1.0, 0.85}) {
+      auto sq = solve_min_length_sqp(c, frequency_hz, zeta, scaled_start(1, k), kSqpIterations);
+      if (!sq) continue;
+      LimitedRows rows{sq->active_limits, sq->active_sums};
+      if (auto a = limited_active_from(p, c.limits, peak, frequency_hz, zeta, sq->state, rows))
+        if (auto out = verified(a->state, a->max_equation_error, "sqp"))
+          if (!quick || out->sequence.duration_s() < quick->sequence.duration_s())
+            quick = std::move(*out);
+    }
+    // Neither settled: the active-set loop from the unlimited shaper's rows.
+    if (!quick)
+      if (auto a = limited_active(p, c.limits, peak, frequency_hz, zeta, scaled_start(1, 1.0)))
+        if (auto out = verified(a->state, a->max_equation_error, "active-set"))
+          quick = std::move(*out);
+    if (quick && solver == BandSolver::kFast) return std::move(*quick);
   }
   // The problem is not convex: from the unlimited shaper SLSQP can stop in a longer local
   // optimum (negei P = 1, 7 Hz limit: +8.6% instead of the report's +6%). Starts with the
@@ -492,11 +523,7 @@ Expected<NegativeSolution> solve_negative_limited(NegativeKind kind, double freq
   for (std::size_t from = 1; from <= 2; ++from)
     for (const double k : {1.0, 0.97, 0.94, 0.91, 0.88, 0.85, 0.8}) {
       if (from + 1 >= n && k != 1.0) continue;  // nothing to scale
-      SquareState start;
-      start.impulses = free->sequence.impulses();
-      start.zero_ratios = free->zero_ratios;
-      for (std::size_t i = from; i + 1 < n; ++i) start.impulses[i].amplitude *= k;
-      auto one = solve_constrained(c, frequency_hz, zeta, start);
+      auto one = solve_constrained(c, frequency_hz, zeta, scaled_start(from, k));
       if (!one) {
         reason = one.error().reason;
       } else if (!best || one->objective < best->objective) {

@@ -323,12 +323,12 @@ TEST(Cli, BandAndLimitedDesignsEndToEnd) {
   EXPECT_NEAR(l["impulses"][2]["amplitude"].get<double>(), 1.82, 0.006);
   EXPECT_DOUBLE_EQ(l["limits"][0]["frequency_hz"].get<double>(), 7.0);
   EXPECT_DOUBLE_EQ(l["limits"][0]["level"].get<double>(), 0.5);
-  EXPECT_EQ(l["solver"], "active-set");  // the limited fast path answered (docs/shapers.md)
+  EXPECT_EQ(l["solver"], "sqp");  // the limited fast path answered (docs/shapers.md)
   // --solver thorough: both solvers, the shorter kept. On this random negative ZV request
-  // (docs/shapers.md, seed 9 #7) SLSQP's shaper is a third shorter than the fast path's.
+  // (docs/shapers.md, seed 2 #270) SLSQP's shaper is a quarter shorter than the fast path's.
   const std::string zv_limited =
-      "shaper design negzv --freq 1 --zeta 0.063805399021200179 --peak 2.2942334297052094 "
-      "--limit 6.2318836262428192:2.6798007647656665 --json --solver ";
+      "shaper design negzv --freq 1 --zeta 0.069054183167799335 --peak 1.4474737728681508 "
+      "--limit 4.5511574256890128:1.8487430065056951 --json --solver ";
   const CliRun quick = quell(zv_limited + "fast");
   const CliRun thorough = quell(zv_limited + "thorough");
   ASSERT_EQ(quick.code, 0) << quick.err;

@@ -17,6 +17,7 @@
 #include "quell/shaping/constrained.hpp"
 #include "quell/shaping/design.hpp"
 #include "quell/shaping/negative.hpp"
+#include "quell_test/limited_requests.hpp"
 
 namespace qs = quell::shaping;
 
@@ -64,12 +65,22 @@ void expect_valid_limited(const qs::NegativeSolution& s, qs::NegativeKind kind, 
     EXPECT_NEAR(qs::residual_slope(q, f, zeta), 0.0, 1e-7) << where;
     for (const double r : s.zero_ratios)
       EXPECT_LE(qs::residual_vibration(q, r * f, zeta), 1e-9) << where;
+    // An EI shaper's zeros on either side of the mode (not both moved to high modes).
+    ASSERT_EQ(s.zero_ratios.size(), 2U) << where;
+    EXPECT_LT(s.zero_ratios[0], 1.0) << where;
+    EXPECT_GT(s.zero_ratios[1], 1.0) << where;
   } else {
     EXPECT_LE(v, 1e-9) << where;
     if (kind == qs::NegativeKind::kZvd) {
       EXPECT_LE(qs::vibration_derivative(q, f, zeta, 1), 1e-9) << where;
     }
   }
+}
+
+// The limited negative fast path answered (its SQP starts or the active-set loop after them),
+// not the SLSQP fallback.
+bool fast_path(const qs::NegativeSolution& s) {
+  return s.solver == "sqp" || s.solver == "active-set";
 }
 
 }  // namespace
@@ -212,25 +223,20 @@ TEST(FsFast, TakenOnTheBenchGrid) {
 
 TEST(NegativeLimitedFast, AgreesWithSlsqpOnSeededRequests) {
   const unsigned seed = 20261216;
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> peak(1.0, 3.0), zeta(0.0, 0.1), ratio(3.0, 10.0),
-      share(0.3, 0.9);
-  std::uniform_int_distribution<int> kind(0, 2);
+  quell_test::LimitedRequests requests(seed, false);
   int fast = 0, bound = 0;
   constexpr int kCases = 18;
   for (int k = 0; k < kCases; ++k) {
-    const auto kd = static_cast<qs::NegativeKind>(kind(rng));
-    const double p = peak(rng), z = zeta(rng), r = ratio(rng), s = share(rng);
-    const double f = 1.0;
-    const auto free = qs::solve_negative(kd, f, z, p, 0.05);
-    ASSERT_TRUE(free.has_value()) << free.error().reason;
-    // The limit a share of what the unlimited shaper leaves there: it binds.
-    const std::vector<qs::ModeLimit> limits{
-        {r * f, 0.0, s * qs::residual_vibration(free->sequence, r * f, 0.0)}};
+    const quell_test::LimitedRequest q = requests.next();
+    ASSERT_FALSE(q.limits.empty());
+    const auto kd = q.kind;
+    const double p = q.peak, z = q.zeta, f = 1.0;
+    const std::vector<qs::ModeLimit>& limits = q.limits;
     const std::string where = "seed " + std::to_string(seed) + " case " + std::to_string(k) +
                               ": kind " + std::to_string(static_cast<int>(kd)) + " P " +
                               std::to_string(p) + " zeta " + std::to_string(z) + " limit at " +
-                              std::to_string(r) + " Hz level " + std::to_string(limits[0].level);
+                              std::to_string(limits[0].frequency_hz) + " Hz level " +
+                              std::to_string(limits[0].level);
     const auto a = qs::solve_negative_limited(kd, f, z, p, 0.05, limits, qs::BandSolver::kFast);
     const auto b = qs::solve_negative_limited(kd, f, z, p, 0.05, limits, qs::BandSolver::kSlsqp);
     if (!b) continue;  // SLSQP finds none: nothing to compare (counted below)
@@ -241,17 +247,17 @@ TEST(NegativeLimitedFast, AgreesWithSlsqpOnSeededRequests) {
     expect_valid_limited(*b, kd, f, z, p, 0.05, limits, where);
     // SLSQP from its starts finds the shortest it can; the fast path's KKT point is no longer.
     EXPECT_LE(a->sequence.duration_s(), b->sequence.duration_s() * (1 + 1e-6)) << where;
-    if (a->solver == "active-set") {
+    if (fast_path(*a)) {
       ++fast;
       EXPECT_NEAR(a->sequence.duration_s(), b->sequence.duration_s(),
                   1e-6 * b->sequence.duration_s())
           << where;
     }
   }
-  // 18 of the 18 requests had an SLSQP answer and the fast path answered 17 when it was
-  // written; fewer is a regression.
+  // 18 of the 18 requests had an SLSQP answer; the fast path answered 17 when it was written
+  // (the active-set loop) and 18 with SQP first; fewer is a regression.
   EXPECT_GE(bound, 18) << "seed " << seed;
-  EXPECT_GE(fast, 17) << "seed " << seed << ": the fast path answered " << fast << " of " << bound;
+  EXPECT_GE(fast, 18) << "seed " << seed << ": the fast path answered " << fast << " of " << bound;
 }
 
 TEST(NegativeLimitedFast, OneOrTwoLimitsAgainstSlsqp) {
@@ -262,23 +268,17 @@ TEST(NegativeLimitedFast, OneOrTwoLimitsAgainstSlsqp) {
   // ceilings as measured when this was written (more longer answers, or fewer fast ones, is
   // a regression).
   const unsigned seed = 20261215;
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> peak(1.0, 3.0), zeta(0.0, 0.1), ratio(3.0, 10.0),
-      share(0.3, 0.9);
-  std::uniform_int_distribution<int> kind(0, 2), second(0, 3);
+  quell_test::LimitedRequests requests(seed, true);
   int fast = 0, bound = 0, longer = 0, shorter = 0;
   double worst = 0.0;
   std::string longer_at;
   constexpr int kCases = 60;
   for (int k = 0; k < kCases; ++k) {
-    const auto kd = static_cast<qs::NegativeKind>(kind(rng));
-    const double p = peak(rng), z = zeta(rng), r = ratio(rng), s = share(rng);
-    const bool two = second(rng) == 0;
-    const double r2 = ratio(rng), s2 = share(rng);
-    const auto free = qs::solve_negative(kd, 1.0, z, p, 0.05);
-    ASSERT_TRUE(free.has_value()) << free.error().reason;
-    std::vector<qs::ModeLimit> limits{{r, 0.0, s * qs::residual_vibration(free->sequence, r, 0.0)}};
-    if (two) limits.push_back({r2, 0.0, s2 * qs::residual_vibration(free->sequence, r2, 0.0)});
+    const quell_test::LimitedRequest q = requests.next();
+    ASSERT_FALSE(q.limits.empty());
+    const auto kd = q.kind;
+    const double p = q.peak, z = q.zeta;
+    const std::vector<qs::ModeLimit>& limits = q.limits;
     const std::string where = "seed " + std::to_string(seed) + " case " + std::to_string(k);
     const auto a = qs::solve_negative_limited(kd, 1.0, z, p, 0.05, limits, qs::BandSolver::kFast);
     const auto b = qs::solve_negative_limited(kd, 1.0, z, p, 0.05, limits, qs::BandSolver::kSlsqp);
@@ -288,7 +288,7 @@ TEST(NegativeLimitedFast, OneOrTwoLimitsAgainstSlsqp) {
     ++bound;
     ASSERT_TRUE(a.has_value()) << where
                                << ": SLSQP answers, the fast path (SLSQP its fallback) not";
-    if (a->solver == "active-set") ++fast;
+    if (fast_path(*a)) ++fast;
     const double rel = a->sequence.duration_s() / b->sequence.duration_s() - 1.0;
     worst = std::max(worst, rel);
     if (rel > 1e-6) {
@@ -301,11 +301,12 @@ TEST(NegativeLimitedFast, OneOrTwoLimitsAgainstSlsqp) {
     }
     if (rel < -1e-6) ++shorter;
   }
-  // When written: SLSQP answered all 60, the fast path 50 of them; the fast path's answer was
-  // longer in 4 (+0.07 % to +0.98 %), shorter in none.
+  // When written (the active-set loop): SLSQP answered all 60, the fast path 50 of them; its
+  // answer was longer in 4 (+0.07 % to +0.98 %), shorter in none. With SQP first (2026-12-22):
+  // the fast path answered 59, longer in 1 (#7, +1.7 %), shorter in none.
   EXPECT_GE(bound, 60) << "seed " << seed;
-  EXPECT_GE(fast, 50) << "seed " << seed << ": the fast path answered " << fast << " of " << bound;
-  EXPECT_LE(longer, 4) << "longer than SLSQP at" << longer_at << "; shorter in " << shorter;
+  EXPECT_GE(fast, 59) << "seed " << seed << ": the fast path answered " << fast << " of " << bound;
+  EXPECT_LE(longer, 1) << "longer than SLSQP at" << longer_at << "; shorter in " << shorter;
   EXPECT_LE(worst, 0.02) << "longer than SLSQP at" << longer_at;
 }
 
@@ -328,7 +329,7 @@ TEST(NegativeLimitedFast, TakenOnTheBenchGrid) {
       EXPECT_NEAR(a->sequence.duration_s(), b->sequence.duration_s(),
                   1e-6 * b->sequence.duration_s())
           << where;
-      if (a->solver == "active-set")
+      if (a->solver == "sqp")
         ++fast;
       else
         missed += "\n  " + where;
@@ -336,11 +337,12 @@ TEST(NegativeLimitedFast, TakenOnTheBenchGrid) {
   EXPECT_GE(fast, 6) << "fast path on " << fast << " of " << cases << "; missed:" << missed;
 }
 
-TEST(NegativeLimitedFast, TheEmptySetOfPartialSumsIsTried) {
+TEST(NegativeLimitedFast, FindsShapersWithNoPartialSumAtThePeak) {
   // Two negative ZV requests from random cross-checks (seeds 5 and 9 of a 150-request scan,
   // a limit at a share of what the unlimited shaper leaves at a high mode). Their shortest
-  // shapers hold no partial sum at +-P; before the fast path tried that set it answered the
-  // first 52 % longer than SLSQP, and the second (where SLSQP finds none) not at all.
+  // shapers hold no partial sum at +-P; before the active-set loop tried that set it answered
+  // the first 52 % longer than SLSQP, and the second (where SLSQP finds none) not at all. SQP
+  // (the fast path now) lets the partial sums leave and join as its subproblems choose.
   struct Request {
     double peak, zeta, limit_hz, level;
   };
@@ -353,7 +355,7 @@ TEST(NegativeLimitedFast, TheEmptySetOfPartialSumsIsTried) {
     const auto a =
         qs::solve_negative_limited(qs::NegativeKind::kZv, 1.0, r.zeta, r.peak, 0.05, lim);
     ASSERT_TRUE(a.has_value()) << where << ": " << a.error().reason;
-    EXPECT_EQ(a->solver, "active-set") << where;
+    EXPECT_TRUE(fast_path(*a)) << where << ": " << a->solver;
     expect_valid_limited(*a, qs::NegativeKind::kZv, 1.0, r.zeta, r.peak, 0.05, lim, where);
     double sum = 0.0;
     for (std::size_t i = 0; i + 1 < a->sequence.size(); ++i) {
@@ -368,12 +370,33 @@ TEST(NegativeLimitedFast, TheEmptySetOfPartialSumsIsTried) {
   }
 }
 
+TEST(NegativeLimitedFast, EiZerosStayAroundTheMode) {
+  // A random negative EI request (seed 2 #182 of the docs' 300-request scans). Without
+  // ConstrainedProblem::zeros_around_mode SLSQP moved both free zeros to 6 and 12 times the
+  // mode: the equations held (5 % at the mode, zero slope there) at half the length, but V was
+  // 17 % at +-10 % -- no EI shaper -- and --solver thorough returned it. Every solver now keeps
+  // one zero below the mode and one above, and the band between them within V.
+  const double peak = 1.4532136807955909, zeta = 0.076307926495434927;
+  const std::vector<qs::ModeLimit> lim{{7.6391544136150253, 0.0, 3.0676745869076756}};
+  for (const qs::BandSolver s :
+       {qs::BandSolver::kFast, qs::BandSolver::kSlsqp, qs::BandSolver::kThorough}) {
+    const std::string where = qs::band_solver_name(s);
+    const auto a = qs::solve_negative_limited(qs::NegativeKind::kEi, 1.0, zeta, peak, 0.05, lim, s);
+    ASSERT_TRUE(a.has_value()) << where << ": " << a.error().reason;
+    expect_valid_limited(*a, qs::NegativeKind::kEi, 1.0, zeta, peak, 0.05, lim, where);
+    for (const double r : {0.9, 0.95, 1.05, 1.1})
+      EXPECT_LT(qs::residual_vibration(a->sequence, r, zeta), 0.05) << where << " at " << r;
+    EXPECT_GT(a->sequence.duration_s(), 0.6) << where;  // not the half-length impostor
+  }
+}
+
 TEST(NegativeLimitedFast, ThoroughKeepsTheShorterOfBoth) {
-  // A random negative ZV request (seed 9 #7 of the docs' 150-request scans) where SLSQP, from
-  // one of its scaled starts, finds a shaper a third shorter than the fast path's local
-  // optimum: BandSolver::kThorough runs both and keeps it.
-  const double peak = 2.2942334297052094, zeta = 0.063805399021200179;
-  const std::vector<qs::ModeLimit> lim{{6.2318836262428192, 0.0, 2.6798007647656665}};
+  // A random negative ZV request (seed 2 #270 of the docs' 300-request scans) where neither
+  // SQP start settles and the active-set loop after them stops in a long local optimum,
+  // while SLSQP, from one of its scaled starts, finds a shaper a quarter shorter:
+  // BandSolver::kThorough runs both and keeps it.
+  const double peak = 1.4474737728681508, zeta = 0.069054183167799335;
+  const std::vector<qs::ModeLimit> lim{{4.5511574256890128, 0.0, 1.8487430065056951}};
   const auto solve = [&](qs::BandSolver s) {
     return qs::solve_negative_limited(qs::NegativeKind::kZv, 1.0, zeta, peak, 0.05, lim, s);
   };
@@ -394,7 +417,7 @@ TEST(NegativeLimitedFast, ThoroughKeepsTheShorterOfBoth) {
   const auto e = qs::solve_negative_limited(qs::NegativeKind::kEi, 1.0, 0.0, 1.0, 0.05, seven);
   ASSERT_TRUE(d.has_value()) << d.error().reason;
   ASSERT_TRUE(e.has_value()) << e.error().reason;
-  EXPECT_EQ(d->solver, "active-set");
+  EXPECT_EQ(d->solver, "sqp");
   EXPECT_EQ(d->sequence.duration_s(), e->sequence.duration_s());
   // SI and FS take the choice too: never longer than either solver alone.
   const auto si_t = qs::solve_si(1.0, 0.1, 0.05, 0.5, qs::BandSolver::kThorough);
@@ -428,7 +451,7 @@ TEST(BandSolverNames, RoundTripAndBadNames) {
   spec.limits = {{7.0, 0.0, 0.5}};
   const auto neg = qs::design(qs::Family::kNegEi, spec);
   ASSERT_TRUE(neg.has_value()) << neg.error().reason;
-  EXPECT_EQ(neg->solver, "active-set");
+  EXPECT_EQ(neg->solver, "sqp");
 }
 
 TEST(FsFast, DesignReportsTheSolver) {
@@ -447,5 +470,5 @@ TEST(FsFast, DesignReportsTheSolver) {
   neg.limits = {{7.0, 0.0, 0.5}};
   const auto lim = qs::design(qs::Family::kNegEi, neg);
   ASSERT_TRUE(lim.has_value()) << lim.error().reason;
-  EXPECT_EQ(lim->solver, "active-set");
+  EXPECT_EQ(lim->solver, "sqp");
 }

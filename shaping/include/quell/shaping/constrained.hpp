@@ -53,6 +53,12 @@ struct ConstrainedProblem {
   std::vector<VibrationLimit> limits;
   std::optional<double> peak;  ///< bound on |partial sums|
   bool positive = false;       ///< every amplitude >= 0
+  /// EI-type equalities (a hump at the mode between two free zeros, free_zeros = 2): the
+  /// first zero ratio <= 1 <= the second, so the zeros stay on either side of the modelling
+  /// frequency. Without it a limited negative EI can move both zeros to high modes (6 and
+  /// 12 times the mode), which meets the equations at half the length but is no EI shaper:
+  /// 17 % vibration at +-10 %.
+  bool zeros_around_mode = false;
   Objective objective = Objective::kMinLength;
   std::vector<VibrationLimit> samples;  ///< least squares only (level unused)
   /// SLSQP's evaluation budget. Degenerate optima (an impulse about to vanish or merge)
@@ -92,6 +98,10 @@ struct ActiveSetProblem {
   /// the start are watched, and only by the descent (not by the restore onto the rows or the
   /// KKT Newton fallback). solve_min_length_active only.
   std::vector<VibrationLimit> watch;
+  /// Partial sums not held as rows but wanted (sign * sum <= bound), watched like `watch`:
+  /// the first to pass its bound at a descent step blocks (ActiveSetSolution::blocked =
+  /// watch.size() + its index). Only sums within their bound at the start are watched.
+  std::vector<ActivePartialSum> watch_sums;
   /// When the descent on the manifold stops short of a KKT point (a degenerate minimum), run
   /// KKT Newton from the restored start as well (it always runs when the restore cannot reach
   /// the rows). false: answer "no solution" at once, for callers that try many row sets and
@@ -126,9 +136,9 @@ struct ActiveSetSolution {
   double max_stationarity = 0.0;    ///< largest |grad tau_n + J^T mu|
   int iterations = 0;
   int jacobian_evaluations = 0;
-  /// The watch limit (index) that stopped the descent, or -1: then the point is a KKT point of
-  /// the rows; otherwise it is a point on them, not converged, where that limit reached its
-  /// level (multipliers the least-squares ones there).
+  /// The watched row that stopped the descent, or -1: then the point is a KKT point of the
+  /// rows; otherwise it is a point on them, not converged, where that row passed its bound
+  /// (multipliers the least-squares ones there). Limits (watch) first, then watch_sums.
   int blocked = -1;
 };
 
@@ -159,6 +169,42 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
 /// solution when Newton does not reach |g| <= 1e-12 or J is singular at the point.
 Expected<ActiveSetSolution> solve_active_set(const ActiveSetProblem& problem, double frequency_hz,
                                              double zeta, const SquareState& start);
+
+struct SqpSolution {
+  SquareState state;
+  double objective = 0.0;      ///< tau_n = w_m t_n
+  double max_violation = 0.0;  ///< largest equality |residual| or inequality excess
+  /// The inequalities the last quadratic subproblem held: limits (indices into
+  /// ConstrainedProblem::limits) and partial sums at +-P.
+  std::vector<std::size_t> active_limits;
+  std::vector<ActivePartialSum> active_sums;
+  int iterations = 0;
+  int evaluations = 0;  ///< row evaluations (with Jacobians), line search and Hessian included
+};
+
+/// Minimum tau_n for a ConstrainedProblem with the kMinLength objective by sequential
+/// quadratic programming from `start`. At each point: the equalities eliminated (their
+/// minimum-norm step plus an orthonormal basis of their null space), the exact Hessian of the
+/// Lagrangian reduced onto that null space (analytic, or forward differences of the analytic
+/// Jacobians as in solve_min_length_active; made convex by adding the squares of the
+/// inequalities the last subproblem held, which leaves the curvature on their null space and
+/// so the convergence rate alone, or by taking eigenvalues by magnitude), every inequality
+/// linearised (limits, partial sums, ordered times, bounds), and the subproblem solved by
+/// solve_dense_qp, relaxed by Powell's theta where its linearisations contradict each other.
+/// The step is held to a radius (0.25 in the packed unknowns, cut to what the last line search
+/// took), backtracked on the L1 merit tau_n + rho (violation) with a second-order correction
+/// of the full step; the subproblem's multipliers give the next Hessian. Converges
+/// quadratically near a regular minimum (typically 5 to 12 iterations from a negative
+/// shaper's unlimited solution). Converged when the step is below 1e-9 and the violation below
+/// 1e-10. No solution when a subproblem stays inconsistent, the line search fails, three steps
+/// in a row are cut to 1/16 or less, the violation (above 1e-6) falls by under 10 % in four
+/// iterations, or `max_iterations` pass. A local method, like SLSQP: the caller verifies the
+/// point (and may settle it on the returned active set). Throws std::invalid_argument as
+/// solve_constrained, for another objective, max_iterations outside [1, 1000], or as many
+/// equalities as unknowns.
+Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, double frequency_hz,
+                                           double zeta, const SquareState& start,
+                                           int max_iterations = 40);
 
 /// Solves from `start` (same unknowns as the problem). Throws std::invalid_argument for a
 /// malformed problem (fixed amplitudes, bad limits, least squares without samples); no

@@ -44,8 +44,8 @@ struct NegativeSolution {
   std::vector<double> zero_ratios;  ///< EI only
   double max_equation_error = 0.0;
   int newton_iterations = 0;
-  /// solve_negative_limited when a limit binds: "active-set" or "slsqp", the solver that
-  /// answered; empty when the square solver's unlimited shaper is the answer.
+  /// solve_negative_limited when a limit binds: "sqp", "active-set" or "slsqp", the solver
+  /// that answered; empty when the square solver's unlimited shaper is the answer.
   std::string solver;
 };
 
@@ -59,19 +59,22 @@ Expected<NegativeSolution> solve_negative(NegativeKind kind, double frequency_hz
 
 /// A negative shaper with vibration limits at further modes (report "high-mode protection",
 /// option 2): the family's constraints at the mode with the amplitudes free, partial sums in
-/// [-P, P], |V| <= level at each limit, minimum length (constrained.hpp, started from the
-/// unlimited shaper). When the unlimited shaper already meets every limit it is the answer.
-/// solver kFast: the active-set path first (solve_active_set on the family's equations, the
-/// violated limits at their level and the partial sums at +-P, rows leaving and joining by the
-/// multipliers' signs and the violations), SLSQP from several starts when it finds no verified
-/// shaper; kSlsqp: SLSQP only (the cross-check and the benchmark's baseline); kThorough: both,
-/// the shorter kept (each is a local method on a non-convex problem, and over 600 random
-/// requests the fast path's answer was longer than SLSQP's in 33, at worst twice as long;
-/// SLSQP's longer in 10; docs/shapers.md). Either answer is
-/// verified: the family's equations to 1e-9, every limit, partial sums in [-P, P], ordered
-/// times. Throws std::invalid_argument for bad input (a limit frequency not > 0, level not > 0
-/// (levels above 1 allow more than the unshaped vibration), a limit at the modelling
-/// frequency); no solution when no solver finds a verified shaper.
+/// [-P, P], |V| <= level at each limit, an EI's two zeros on either side of the mode,
+/// minimum length (constrained.hpp, started from the unlimited shaper). When the unlimited
+/// shaper already meets every limit it is the answer. solver kFast: SQP
+/// (solve_min_length_sqp) from the unlimited shaper and from it with its interior amplitudes
+/// scaled by 0.85, each point settled on its active set by KKT Newton (solve_active_set, which
+/// checks the multipliers' signs), the shorter kept ("sqp"); where neither settles, the
+/// active-set loop from the unlimited shaper's rows (rows leaving and joining by the
+/// multipliers' signs and the violations, "active-set"); SLSQP from several starts when that
+/// finds no verified shaper; kSlsqp: SLSQP only (the cross-check and the benchmark's
+/// baseline); kThorough: both, the shorter kept (each is a local method on a non-convex
+/// problem: over 1200 random requests the fast path's answer was longer than SLSQP's in 47,
+/// at worst by 35 %, and shorter in 9; docs/shapers.md). Either answer is verified: the
+/// family's equations to 1e-9, every limit, partial sums in [-P, P], ordered times, an EI's
+/// zeros around the mode. Throws std::invalid_argument for bad input (a limit frequency not
+/// > 0, level not > 0 (levels above 1 allow more than the unshaped vibration), a limit at the
+/// modelling frequency); no solution when no solver finds a verified shaper.
 Expected<NegativeSolution> solve_negative_limited(NegativeKind kind, double frequency_hz,
                                                   double zeta, double peak, double vtol,
                                                   const std::vector<ModeLimit>& limits,
