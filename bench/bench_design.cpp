@@ -161,7 +161,7 @@ std::vector<Case> ls_qp_cases(bool slsqp) {
 }
 
 // Negative EI with (limited) and without a 50% limit at 5, 7, 9 Hz; *fast counts the limited
-// designs the active-set path answered.
+// designs the fast path answered (SQP, or the active-set loop after it), not SLSQP.
 std::vector<Case> negative_limited_cases(bool limited, quell::shaping::BandSolver solver,
                                          int* fast) {
   std::vector<Case> c;
@@ -175,7 +175,7 @@ std::vector<Case> negative_limited_cases(bool limited, quell::shaping::BandSolve
               .has_value();
         const auto r = quell::shaping::solve_negative_limited(quell::shaping::NegativeKind::kEi,
                                                               1.0, z, 1.0, 0.05, lim, solver);
-        if (r && r->solver == "active-set") ++*fast;
+        if (r && (r->solver == "sqp" || r->solver == "active-set")) ++*fast;
         return r.has_value();
       });
   return c;
@@ -369,7 +369,7 @@ const bool r8 = quell::bench::register_ratio(
      "FS grid: active set of samples (SLSQP fallback) vs SLSQP only, same problems"});
 const bool r9 = quell::bench::register_ratio(
     {"BM_Design_NegEi_Limited/iterations:3", "BM_Design_NegEi_Limited_Slsqp/iterations:1",
-     "limited negative EI: active set (SLSQP fallback) vs SLSQP only, same problems"});
+     "limited negative EI: fast path (SQP, SLSQP fallback) vs SLSQP only, same problems"});
 const bool r10 = quell::bench::register_ratio(
     {"BM_Design_NegEi_Limited_Thorough/iterations:1", "BM_Design_NegEi_Limited/iterations:3",
      "limited negative EI: both solvers, the shorter kept (--solver thorough) vs the fast path"});

@@ -5,18 +5,22 @@
 //
 //   quell_instructions si I ZETA V        SI at 1 Hz (solve_si, the default fast path)
 //   quell_instructions fs WIDTH ZETA N    FS on [1 - W/2, 1 + W/2] Hz, V = 0.05, N samples
+//   quell_instructions neg F_HI ZETA P    negative EI at 1 Hz (V = 0.05, peak P) with a 50 %
+//                                         limit at F_HI Hz (solve_negative_limited, fast)
 //
-// Prints "active-set", "slsqp" or "none" (which solver answered). Outside valgrind the client
-// requests do nothing.
+// Prints "sqp", "active-set", "slsqp" or "none" (which solver answered). Outside valgrind the
+// client requests do nothing.
 
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <string>
+#include <vector>
 
 #include <valgrind/callgrind.h>
 
 #include "quell/shaping/band.hpp"
+#include "quell/shaping/negative.hpp"
 
 namespace {
 
@@ -33,13 +37,30 @@ double number(const char* text, const char* name) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 5 || (std::string(argv[1]) != "si" && std::string(argv[1]) != "fs")) {
+  const std::string family = argc > 1 ? argv[1] : "";
+  if (argc != 5 || (family != "si" && family != "fs" && family != "neg")) {
     std::fprintf(stderr,
-                 "usage: quell_instructions si I ZETA V | fs WIDTH ZETA SAMPLES\n"
+                 "usage: quell_instructions si I ZETA V | fs WIDTH ZETA SAMPLES | neg F_HI ZETA P\n"
                  "(run under valgrind --tool=callgrind --instr-atstart=no)\n");
     return 2;
   }
-  const bool si = std::string(argv[1]) == "si";
+  if (family == "neg") {
+    const double f_hi = number(argv[2], "F_HI"), zeta = number(argv[3], "ZETA"),
+                 peak = number(argv[4], "P");
+    try {
+      const std::vector<quell::shaping::ModeLimit> limit{{f_hi, 0.0, 0.5}};
+      CALLGRIND_START_INSTRUMENTATION;
+      const auto r = quell::shaping::solve_negative_limited(quell::shaping::NegativeKind::kEi,
+                                                            1.0, zeta, peak, 0.05, limit);
+      CALLGRIND_STOP_INSTRUMENTATION;
+      std::printf("%s\n", !r ? "none" : r->solver.empty() ? "unlimited" : r->solver.c_str());
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "quell_instructions: %s\n", e.what());
+      return 2;
+    }
+    return 0;
+  }
+  const bool si = family == "si";
   const double a = number(argv[2], si ? "I" : "WIDTH"), zeta = number(argv[3], "ZETA"),
                c = number(argv[4], si ? "V" : "SAMPLES");
   if (!si && !(c >= 2.0 && c == static_cast<double>(static_cast<long>(c)))) {

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Instruction counts per design over the bench SI and FS grids (bench/bench_design.cpp's
-# BM_Design_Si and BM_Design_Fs), one design per valgrind run, and their medians: the measure
+# Instruction counts per design over the bench SI, FS and limited negative EI grids
+# (bench/bench_design.cpp's BM_Design_Si, BM_Design_Fs and BM_Design_NegEi_Limited), one
+# design per valgrind run, and their medians: the measure
 # for comparing two trees on this VM, whose speed drifts. Usage:
 #   bash bench/instructions.sh [BUILD_DIR]     (default build/release; needs valgrind)
 # Output: one line per design (family, parameters, instructions, solver), then the medians.
@@ -34,5 +35,12 @@ for w in 0.1 0.3 0.6; do for z in 0 0.1; do
   echo "fs width=$w zeta=$z samples=9 $r"
   echo "$r" >>"$out/fs"
 done; done
+: >"$out/neg"
+for f in 5 7 9; do for z in 0 0.05; do
+  r=$(count neg "$f" "$z" 1)
+  echo "neg limit=${f}Hz zeta=$z P=1 $r"
+  echo "$r" >>"$out/neg"
+done; done
 echo "median instructions: si $(cut -d' ' -f1 "$out/si" | median) ($(grep -c active-set "$out/si") of 30 active-set)," \
-  "fs $(cut -d' ' -f1 "$out/fs" | median) ($(grep -c active-set "$out/fs") of 6 active-set)"
+  "fs $(cut -d' ' -f1 "$out/fs" | median) ($(grep -c active-set "$out/fs") of 6 active-set)," \
+  "neg $(cut -d' ' -f1 "$out/neg" | median) ($(grep -c sqp "$out/neg") of 6 sqp)"
