@@ -50,8 +50,8 @@ int main(int argc, char** argv) {
     try {
       const std::vector<quell::shaping::ModeLimit> limit{{f_hi, 0.0, 0.5}};
       CALLGRIND_START_INSTRUMENTATION;
-      const auto r = quell::shaping::solve_negative_limited(quell::shaping::NegativeKind::kEi,
-                                                            1.0, zeta, peak, 0.05, limit);
+      const auto r = quell::shaping::solve_negative_limited(quell::shaping::NegativeKind::kEi, 1.0,
+                                                            zeta, peak, 0.05, limit);
       CALLGRIND_STOP_INSTRUMENTATION;
       std::printf("%s\n", !r ? "none" : r->solver.empty() ? "unlimited" : r->solver.c_str());
     } catch (const std::exception& e) {

@@ -44,7 +44,9 @@ class LimitedRequests {
     EXPECT_TRUE(free.has_value()) << free.error().reason;
     if (!free) return r;
     r.free = *free;
-    auto left = [&](double at) { return quell::shaping::residual_vibration(r.free.sequence, at, 0.0); };
+    auto left = [&](double at) {
+      return quell::shaping::residual_vibration(r.free.sequence, at, 0.0);
+    };
     r.limits.push_back({ratio, 0.0, share * left(ratio)});
     if (two) r.limits.push_back({ratio2, 0.0, share2 * left(ratio2)});
     return r;
