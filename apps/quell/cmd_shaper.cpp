@@ -343,9 +343,10 @@ void add_shaper_commands(CLI::App& app) {
                      "solved too");
   design
       ->add_option("--solver", d->solver,
-                   "si, fs, and negzv/negzvd/negei with --limit: fast (active set, SLSQP when it "
-                   "finds nothing), slsqp (SLSQP only), or thorough (both, the shorter kept: "
-                   "with --limit either can settle at a longer local optimum; docs/shapers.md)")
+                   "si, fs, and negzv/negzvd/negei with --limit: fast (active set for si/fs, "
+                   "SQP for --limit; SLSQP when it finds nothing), slsqp (SLSQP only), or "
+                   "thorough (both, the shorter kept: with --limit either can settle at a longer "
+                   "local optimum; docs/shapers.md)")
       ->capture_default_str();
   design
       ->add_option(
