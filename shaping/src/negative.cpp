@@ -497,16 +497,23 @@ Expected<NegativeSolution> solve_negative_limited(NegativeKind kind, double freq
     // SQP from two of SLSQP's starts (the unlimited shaper, and its interior amplitudes scaled
     // by 0.85, from which the report's 7 Hz example reaches its shorter optimum), each point
     // then settled on the constraints its last subproblem held by the active-set loop, which
-    // also checks the multipliers' signs; the shorter verified answer kept.
-    for (const double k : {1.0, 0.85}) {
-      auto sq = solve_min_length_sqp(c, frequency_hz, zeta, scaled_start(1, k), kSqpIterations);
-      if (!sq) continue;
+    // also checks the multipliers' signs; the shortest verified answer kept.
+    auto sqp_from = [&](std::size_t from, double k) {
+      auto sq = solve_min_length_sqp(c, frequency_hz, zeta, scaled_start(from, k), kSqpIterations);
+      if (!sq) return;
       LimitedRows rows{sq->active_limits, sq->active_sums};
       if (auto a = limited_active_from(p, c.limits, peak, frequency_hz, zeta, sq->state, rows))
         if (auto out = verified(a->state, a->max_equation_error, "sqp"))
           if (!quick || out->sequence.duration_s() < quick->sequence.duration_s())
             quick = std::move(*out);
-    }
+    };
+    for (const double k : {1.0, 0.85}) sqp_from(1, k);
+    // Neither settled (5 % of random requests): two more starts, scaled by 0.94 and 0.7, before
+    // the subset search (over 1200 random requests they answer 33 of the 81 such, and the worst
+    // answer against SLSQP's falls from +35 % to +4.8 %; SLSQP's from-the-third-impulse starts
+    // added nothing).
+    if (!quick)
+      for (const double k : {0.94, 0.7}) sqp_from(1, k);
     // Neither settled: the active-set loop from the unlimited shaper's rows.
     if (!quick)
       if (auto a = limited_active(p, c.limits, peak, frequency_hz, zeta, scaled_start(1, 1.0)))

@@ -324,20 +324,20 @@ TEST(Cli, BandAndLimitedDesignsEndToEnd) {
   EXPECT_DOUBLE_EQ(l["limits"][0]["frequency_hz"].get<double>(), 7.0);
   EXPECT_DOUBLE_EQ(l["limits"][0]["level"].get<double>(), 0.5);
   EXPECT_EQ(l["solver"], "sqp");  // the limited fast path answered (docs/shapers.md)
-  // --solver thorough: both solvers, the shorter kept. On this random negative ZV request
-  // (docs/shapers.md, seed 2 #270) SLSQP's shaper is a quarter shorter than the fast path's.
+  // --solver thorough: both solvers, the shorter kept. On this random negative EI request
+  // (docs/shapers.md, seed 1 #26) SLSQP's shaper is 4.6 % shorter than the fast path's.
   const std::string zv_limited =
-      "shaper design negzv --freq 1 --zeta 0.069054183167799335 --peak 1.4474737728681508 "
-      "--limit 4.5511574256890128:1.8487430065056951 --json --solver ";
+      "shaper design negei --freq 1 --zeta 0.026031510214238981 --peak 1.1330729649226208 "
+      "--limit 8.6332819584447797:2.2849591472631312 --json --solver ";
   const CliRun quick = quell(zv_limited + "fast");
   const CliRun thorough = quell(zv_limited + "thorough");
   ASSERT_EQ(quick.code, 0) << quick.err;
   ASSERT_EQ(thorough.code, 0) << thorough.err;
   const json fq = json::parse(quick.out), ft = json::parse(thorough.out);
-  EXPECT_EQ(fq["solver"], "active-set");
+  EXPECT_EQ(fq["solver"], "sqp");
   EXPECT_EQ(ft["solver"], "slsqp");
   EXPECT_LT(ft["impulses"].back()["time_s"].get<double>(),
-            0.8 * fq["impulses"].back()["time_s"].get<double>());
+            0.96 * fq["impulses"].back()["time_s"].get<double>());
   for (const auto& c : ft["constraints"]) EXPECT_LE(c["residual"].get<double>(), 1e-9) << c["name"];
   const CliRun free = quell("shaper design negei --freq 1 --json");
   ASSERT_EQ(free.code, 0) << free.err;

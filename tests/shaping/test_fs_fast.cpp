@@ -391,24 +391,25 @@ TEST(NegativeLimitedFast, EiZerosStayAroundTheMode) {
 }
 
 TEST(NegativeLimitedFast, ThoroughKeepsTheShorterOfBoth) {
-  // A random negative ZV request (seed 2 #270 of the docs' 300-request scans) where neither
-  // SQP start settles and the active-set loop after them stops in a long local optimum,
-  // while SLSQP, from one of its scaled starts, finds a shaper a quarter shorter:
-  // BandSolver::kThorough runs both and keeps it.
-  const double peak = 1.4474737728681508, zeta = 0.069054183167799335;
-  const std::vector<qs::ModeLimit> lim{{4.5511574256890128, 0.0, 1.8487430065056951}};
+  // A random negative EI request (seed 1 #26 of the docs' 300-request scans) where SQP's
+  // starts settle in a local optimum 4.8 % longer than the one SLSQP, from one of its scaled
+  // starts, finds (the worst such over 1200 requests): BandSolver::kThorough runs both and
+  // keeps SLSQP's.
+  const double peak = 1.1330729649226208, zeta = 0.026031510214238981;
+  const std::vector<qs::ModeLimit> lim{{8.6332819584447797, 0.0, 2.2849591472631312}};
   const auto solve = [&](qs::BandSolver s) {
-    return qs::solve_negative_limited(qs::NegativeKind::kZv, 1.0, zeta, peak, 0.05, lim, s);
+    return qs::solve_negative_limited(qs::NegativeKind::kEi, 1.0, zeta, peak, 0.05, lim, s);
   };
   const auto a = solve(qs::BandSolver::kFast), b = solve(qs::BandSolver::kSlsqp),
              c = solve(qs::BandSolver::kThorough);
   ASSERT_TRUE(a.has_value()) << a.error().reason;
   ASSERT_TRUE(b.has_value()) << b.error().reason;
   ASSERT_TRUE(c.has_value()) << c.error().reason;
-  expect_valid_limited(*c, qs::NegativeKind::kZv, 1.0, zeta, peak, 0.05, lim, "thorough");
+  expect_valid_limited(*c, qs::NegativeKind::kEi, 1.0, zeta, peak, 0.05, lim, "thorough");
   EXPECT_NEAR(c->sequence.duration_s(),
               std::min(a->sequence.duration_s(), b->sequence.duration_s()), 1e-12);
-  EXPECT_LT(c->sequence.duration_s(), 0.8 * a->sequence.duration_s());
+  EXPECT_EQ(a->solver, "sqp");
+  EXPECT_LT(c->sequence.duration_s(), 0.96 * a->sequence.duration_s());
   EXPECT_EQ(c->solver, "slsqp");
   // Where the fast path is the optimum, thorough returns its answer (a tie goes to it).
   const std::vector<qs::ModeLimit> seven{{7.0, 0.0, 0.5}};

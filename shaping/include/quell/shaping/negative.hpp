@@ -64,13 +64,14 @@ Expected<NegativeSolution> solve_negative(NegativeKind kind, double frequency_hz
 /// shaper already meets every limit it is the answer. solver kFast: SQP
 /// (solve_min_length_sqp) from the unlimited shaper and from it with its interior amplitudes
 /// scaled by 0.85, each point settled on its active set by KKT Newton (solve_active_set, which
-/// checks the multipliers' signs), the shorter kept ("sqp"); where neither settles, the
-/// active-set loop from the unlimited shaper's rows (rows leaving and joining by the
-/// multipliers' signs and the violations, "active-set"); SLSQP from several starts when that
-/// finds no verified shaper; kSlsqp: SLSQP only (the cross-check and the benchmark's
-/// baseline); kThorough: both, the shorter kept (each is a local method on a non-convex
-/// problem: over 1200 random requests the fast path's answer was longer than SLSQP's in 47,
-/// at worst by 35 %, and shorter in 9; docs/shapers.md). Either answer is verified: the
+/// checks the multipliers' signs), the shorter kept ("sqp"); where neither settles, from
+/// two more scaled starts (0.94, 0.7), then the active-set loop from the unlimited shaper's
+/// rows (rows leaving and joining by the multipliers' signs and the violations,
+/// "active-set"); SLSQP from several starts when that finds no verified shaper; kSlsqp: SLSQP
+/// only (the cross-check and the benchmark's baseline); kThorough: both, the shorter kept
+/// (each is a local method on a non-convex problem: over 1200 random requests the fast path's
+/// answer was longer than SLSQP's in 51, at worst by 4.8 %, and shorter in 8;
+/// docs/shapers.md). Either answer is verified: the
 /// family's equations to 1e-9, every limit, partial sums in [-P, P], ordered times, an EI's
 /// zeros around the mode. Throws std::invalid_argument for bad input (a limit frequency not
 /// > 0, level not > 0 (levels above 1 allow more than the unshaped vibration), a limit at the
