@@ -181,6 +181,34 @@ std::vector<Case> negative_limited_cases(bool limited, quell::shaping::BandSolve
   return c;
 }
 
+// The same limited grid's constrained problems solved by one local solver from one start
+// (the unlimited shaper): SQP (solve_min_length_sqp, the fast path's solver) or SLSQP
+// (solve_constrained), the solvers compared alone, without the fast path's other starts, its
+// settling on the active set, or SLSQP's 14 starts.
+std::vector<Case> one_start_cases(bool sqp) {
+  namespace qs = quell::shaping;
+  std::vector<Case> c;
+  for (double f_hi : {5.0, 7.0, 9.0})
+    for (double z : {0.0, 0.05})
+      c.push_back([=] {
+        const auto free = qs::solve_negative(qs::NegativeKind::kEi, 1.0, z, 1.0, 0.05);
+        if (!free) return false;
+        qs::ConstrainedProblem p;
+        p.equalities.impulses = free->sequence.size();
+        p.equalities.at_model = qs::ModelCondition::kHump;
+        p.equalities.free_zeros = 2;
+        p.limits = {{f_hi, 0.0, 0.5}};
+        p.peak = 1.0;
+        p.zeros_around_mode = true;
+        qs::SquareState start;
+        start.impulses = free->sequence.impulses();
+        start.zero_ratios = free->zero_ratios;
+        return sqp ? qs::solve_min_length_sqp(p, 1.0, z, start).has_value()
+                   : qs::solve_constrained(p, 1.0, z, start).has_value();
+      });
+  return c;
+}
+
 std::vector<Case> three_mode_cases() {
   std::vector<Case> c;
   for (double r : {1.2, 1.35, 1.5})  // closely spaced: where positive direct solutions exist
@@ -291,6 +319,12 @@ void BM_Design_NegEi_Limited_Thorough(benchmark::State& s) {
 void BM_Design_NegEi_Unlimited(benchmark::State& s) {
   negative_limited_grid(s, false, quell::shaping::BandSolver::kFast);
 }
+void BM_Design_NegEi_Limited_SqpOneStart(benchmark::State& s) {
+  run_grid(s, one_start_cases(true));
+}
+void BM_Design_NegEi_Limited_SlsqpOneStart(benchmark::State& s) {
+  run_grid(s, one_start_cases(false));
+}
 
 void BM_Design_ClosedForms(benchmark::State& s) {
   run_grid(s, closed_form_cases());
@@ -348,6 +382,8 @@ BENCHMARK(BM_Design_NegEi_Limited)->Unit(benchmark::kMillisecond)->Iterations(3)
 BENCHMARK(BM_Design_NegEi_Limited_Slsqp)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_Design_NegEi_Limited_Thorough)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_Design_NegEi_Unlimited)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Design_NegEi_Limited_SqpOneStart)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Design_NegEi_Limited_SlsqpOneStart)->Unit(benchmark::kMillisecond);
 
 const bool r1 =
     quell::bench::register_ratio({"BM_Design_Ei1_Warm", "BM_Design_Ei1_Cold",
@@ -376,6 +412,9 @@ const bool r10 = quell::bench::register_ratio(
 const bool r11 = quell::bench::register_ratio(
     {"BM_Design_Si/iterations:3", "BM_Design_Si_ColdStart/iterations:3",
      "SI grid: the fast path from the warm-start table vs from its cold starts, same problems"});
+const bool r12 = quell::bench::register_ratio(
+    {"BM_Design_NegEi_Limited_SqpOneStart", "BM_Design_NegEi_Limited_SlsqpOneStart",
+     "limited negative EI grid, one start each: SQP (exact Hessian, dense QP) vs SLSQP"});
 const bool r6 = quell::bench::register_ratio(
     {"BM_Ls_Qp", "BM_Ls_Slsqp", "ls grid: exact active-set QP vs SLSQP on the same problems"});
 const bool r3 =
