@@ -93,6 +93,13 @@ std::vector<double> gams_guess(double zeta, double peak) {
           g(0.70002, 0.08883, 0.24135, 0.10405, 0.17039)};
 }
 
+// An EI's two free zeros lie on either side of the modelling frequency (ConstrainedProblem::
+// zeros_around_mode); other families have none.
+bool zeros_around_mode(const std::vector<double>& zero_ratios) {
+  return zero_ratios.empty() || (zero_ratios.size() == 2 && zero_ratios[0] > 0.0 &&
+                                 zero_ratios[0] < 1.0 && zero_ratios[1] > 1.0);
+}
+
 Expected<NegativeSolution> finish(const SquareProblem& p, const SquareSolution& s,
                                   double frequency_hz, double zeta, double peak, bool check_peak) {
   const auto& imps = s.state.impulses;
@@ -107,6 +114,10 @@ Expected<NegativeSolution> finish(const SquareProblem& p, const SquareSolution& 
     return no_solution("solution leaves vibration " + format_number(v_model) + " at the mode");
   if (p.at_model == ModelCondition::kHump && std::abs(v_model - p.vtol) > 1e-9)
     return no_solution("solution's vibration at the mode is " + format_number(v_model));
+  // Newton can also land where both zeros coincide below the mode (the two zero conditions
+  // then one, P 2.89 at zeta 0.024): no EI, whose hump lies between its zeros.
+  if (!zeros_around_mode(s.state.zero_ratios))
+    return no_solution("solution's zeros do not lie on either side of the mode");
   for (double r : s.state.zero_ratios) {
     if (!(r > 0.0)) return no_solution("solution has a zero at a non-positive frequency");
     if (residual_vibration(seq, r * frequency_hz, zeta) > 1e-9)
@@ -130,13 +141,6 @@ std::vector<double> partial_sums(const std::vector<Impulse>& imps) {
   double sum = 0.0;
   for (std::size_t j = 0; j + 1 < imps.size(); ++j) out.push_back(sum += imps[j].amplitude);
   return out;
-}
-
-// An EI's two free zeros lie on either side of the modelling frequency (ConstrainedProblem::
-// zeros_around_mode); other families have none.
-bool zeros_around_mode(const std::vector<double>& zero_ratios) {
-  return zero_ratios.empty() || (zero_ratios.size() == 2 && zero_ratios[0] > 0.0 &&
-                                 zero_ratios[0] < 1.0 && zero_ratios[1] > 1.0);
 }
 
 // Newton iterations per active set: a right set converges in a few; a wrong one is dropped.

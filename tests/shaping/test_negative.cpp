@@ -110,6 +110,34 @@ TEST(NegativeShapers, PropertyRandomPeaksAndDampingMeetEveryConstraint) {
   }
 }
 
+TEST(NegativeShapers, EiZerosLieOnEitherSideOfTheMode) {
+  // Newton on the negative EI's equations can land where its two zeros coincide below the
+  // mode (the two zero conditions then one): at P 2.8913, zeta 0.0242 both sat at 0.8748 and
+  // V stayed 1.9 % at 1.1 f, no EI (the old solver did so at 60 of 12462 grid points of P 1-3,
+  // zeta 0-0.1, V 5 and 10 %). Every answer now has a zero below the mode and one above, here
+  // at 0.8755 and 1.1145, and the hump between them.
+  const auto a = solve_negative(NegativeKind::kEi, 1.0, 0.0242, 2.89129717296592, 0.05);
+  ASSERT_TRUE(a.has_value()) << a.error().reason;
+  ASSERT_EQ(a->zero_ratios.size(), 2U);
+  EXPECT_NEAR(a->zero_ratios[0], 0.8755, 1e-4);
+  EXPECT_NEAR(a->zero_ratios[1], 1.1145, 1e-4);
+  const unsigned seed = 20261222;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> pd(1.0, 3.0), zd(0.0, 0.1), vd(0.02, 0.12);
+  for (int c = 0; c < 300; ++c) {
+    const double p = pd(rng), z = zd(rng), v = vd(rng);
+    SCOPED_TRACE("seed 20261222 case " + std::to_string(c) + " P " + std::to_string(p) + " zeta " +
+                 std::to_string(z) + " V " + std::to_string(v));
+    const auto s = solve_negative(NegativeKind::kEi, 1.0, z, p, v);
+    ASSERT_TRUE(s.has_value()) << s.error().reason;
+    ASSERT_EQ(s->zero_ratios.size(), 2U);
+    EXPECT_LT(s->zero_ratios[0], 1.0);
+    EXPECT_GT(s->zero_ratios[1], 1.0);
+    for (const double r : {0.5 * (s->zero_ratios[0] + 1.0), 0.5 * (1.0 + s->zero_ratios[1])})
+      EXPECT_LE(residual_vibration(s->sequence, r, z), v * (1 + 1e-9)) << "between the zeros";
+  }
+}
+
 TEST(NegativeShapers, ClosedFormAndSolverAgreeUndamped) {
   auto solved = solve_negative(NegativeKind::kZv, 2.0, 0.0, 1.7);
   ASSERT_TRUE(solved);
