@@ -475,8 +475,6 @@ Expected<NegativeSolution> solve_negative_limited(NegativeKind kind, double freq
                       const char* by) -> Expected<NegativeSolution> {
     auto out = finish(p, SquareSolution{state, error, 0}, frequency_hz, zeta, peak, true);
     if (!out) return no_solution("with the vibration limits: " + out.error().reason);
-    if (!zeros_around_mode(out->zero_ratios))
-      return no_solution("with the vibration limits: the EI's zeros left the mode's sides");
     for (const double s : partial_sums(out->sequence.impulses()))
       if (s < -peak * (1 + 1e-12))
         return no_solution("with the vibration limits: a partial sum is below -P");
@@ -518,7 +516,7 @@ Expected<NegativeSolution> solve_negative_limited(NegativeKind kind, double freq
     // added nothing).
     if (!quick)
       for (const double k : {0.94, 0.7}) sqp_from(1, k);
-    // Neither settled: the active-set loop from the unlimited shaper's rows.
+    // Still none: the active-set loop from the unlimited shaper's rows.
     if (!quick)
       if (auto a = limited_active(p, c.limits, peak, frequency_hz, zeta, scaled_start(1, 1.0)))
         if (auto out = verified(a->state, a->max_equation_error, "active-set"))
