@@ -24,22 +24,23 @@ count() {  # family args... -> "instructions solver"
 }
 median() { sort -n | awk '{a[NR] = $1} END {print a[int(NR / 2) + 1]}'; }  # sorted[size / 2], as the bench
 : >"$out/si"
-for I in 0.05 0.2 0.3 0.5 0.8; do for z in 0 0.05 0.1; do for v in 0.03 0.05; do
-  r=$(count si "$I" "$z" "$v")
-  echo "si I=$I zeta=$z V=$v $r"
-  echo "$r" >>"$out/si"
-done; done; done
 : >"$out/fs"
-for w in 0.1 0.3 0.6; do for z in 0 0.1; do
-  r=$(count fs "$w" "$z" 9)
-  echo "fs width=$w zeta=$z samples=9 $r"
-  echo "$r" >>"$out/fs"
-done; done
 : >"$out/neg"
+design() {  # grid label family args...: one design counted, printed, its count kept in the grid's file
+  local grid=$1 label=$2 r
+  shift 2
+  r=$(count "$@")
+  echo "$label $r"
+  echo "$r" >>"$out/$grid"
+}
+for I in 0.05 0.2 0.3 0.5 0.8; do for z in 0 0.05 0.1; do for v in 0.03 0.05; do
+  design si "si I=$I zeta=$z V=$v" si "$I" "$z" "$v"
+done; done; done
+for w in 0.1 0.3 0.6; do for z in 0 0.1; do
+  design fs "fs width=$w zeta=$z samples=9" fs "$w" "$z" 9
+done; done
 for f in 5 7 9; do for z in 0 0.05; do
-  r=$(count neg "$f" "$z" 1)
-  echo "neg limit=${f}Hz zeta=$z P=1 $r"
-  echo "$r" >>"$out/neg"
+  design neg "neg limit=${f}Hz zeta=$z P=1" neg "$f" "$z" 1
 done; done
 echo "median instructions: si $(cut -d' ' -f1 "$out/si" | median) ($(grep -c active-set "$out/si") of 30 active-set)," \
   "fs $(cut -d' ' -f1 "$out/fs" | median) ($(grep -c active-set "$out/fs") of 6 active-set)," \
