@@ -994,7 +994,7 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
     fail_input(kWhere, "objective must be kMinLength (least squares has its own solver)");
   require_in_range(kWhere, "max_iterations", max_iterations, 1, true, 1000, true);
   const Evaluator ev = evaluator_of(kWhere, problem, frequency_hz, zeta, start);
-  const Bounds lb = bounds_of(ev);
+  const Bounds bounds = bounds_of(ev);
   const auto m = static_cast<Eigen::Index>(ev.variables());
   const auto last = static_cast<Eigen::Index>(2 * ev.n - 2);  // tau_n's column
   const auto ke = static_cast<Eigen::Index>(ev.equalities);
@@ -1012,8 +1012,8 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
 
   Eigen::VectorXd x(m);
   for (Eigen::Index i = 0; i < m; ++i)
-    x(i) = std::clamp(ev.fixed[static_cast<std::size_t>(i)], lb.lo[static_cast<std::size_t>(i)],
-                      lb.hi[static_cast<std::size_t>(i)]);
+    x(i) = std::clamp(ev.fixed[static_cast<std::size_t>(i)], bounds.lo[static_cast<std::size_t>(i)],
+                      bounds.hi[static_cast<std::size_t>(i)]);
   SqpSolution out;
   // The finite inequality rows of all_constraints (bounds of -inf are no rows).
   auto finite_rows = [](const AllConstraints& a) {
@@ -1028,7 +1028,7 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
       if (std::isfinite(a.ineq(i))) v += std::max(0.0, a.ineq(i));
     return v;
   };
-  AllConstraints at = all_constraints(ev, x, lb);
+  AllConstraints at = all_constraints(ev, x, bounds);
   ++out.evaluations;
   Eigen::VectorXd curved_mu = Eigen::VectorXd::Zero(ke + kl);
   Eigen::MatrixXd w(m, m);
@@ -1064,13 +1064,12 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
     // (J_E d_p = -c_E) and Z an orthonormal basis of J_E's null space (QR of J_E^T = Q R).
     qr_e.compute(at.jeq.transpose());
     q_e = qr_e.householderQ();
-    const Eigen::MatrixXd& q = q_e;
     const Eigen::MatrixXd r_e =
         qr_e.matrixQR().topLeftCorner(ke, ke).triangularView<Eigen::Upper>();
     const double r_max = ke > 0 ? r_e.diagonal().cwiseAbs().maxCoeff() : 1.0;
     if (ke > 0 && !(r_e.diagonal().cwiseAbs().minCoeff() > 1e-12 * r_max))
       return no_solution("the equalities' Jacobian is rank deficient at the point");
-    const Eigen::MatrixXd y_basis = q.leftCols(ke), z = q.rightCols(m - ke);
+    const Eigen::MatrixXd y_basis = q_e.leftCols(ke), z = q_e.rightCols(m - ke);
     const Eigen::VectorXd d_p1 =
         y_basis * r_e.transpose().triangularView<Eigen::Lower>().solve(-at.eq);
     // The reduced model, convex: Z^T W Z plus sigma times the squares of the inequalities the
@@ -1097,9 +1096,10 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
       h_r = hz + sigma * az.transpose() * az;
       const Eigen::LLT<Eigen::MatrixXd> llt(h_r);
       if (llt.info() == Eigen::Success && llt.matrixL().toDenseMatrix().diagonal().minCoeff() >
-                                              1e-6 * std::sqrt(h_r.diagonal().maxCoeff()))
+                                              1e-6 * std::sqrt(h_r.diagonal().maxCoeff())) {
         convex = true;
-      if (convex) break;
+        break;
+      }
     }
     if (!convex) {
       sigma = 0.0;
@@ -1114,30 +1114,31 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
     // inconsistent (far from the constraints the linearised limits and partial sums can
     // contradict each other), theta halved up to five times (Powell's relaxation: d = 0 meets
     // the constraints at theta = 0).
-    Eigen::VectorXd d_p;
+    Eigen::MatrixXd ci(static_cast<Eigen::Index>(rows.size()), m - ke);
+    for (std::size_t r = 0; r < rows.size(); ++r)
+      ci.row(static_cast<Eigen::Index>(r)) = at.jineq.row(rows[r]) * z;
+    Eigen::VectorXd d_p, di(static_cast<Eigen::Index>(rows.size()));
     double theta = 1.0;
     std::optional<DenseQpSolution> qp;
     std::string inconsistent;
-    for (int relax = 0; relax < 6 && !qp; ++relax, theta *= 0.5) {
+    for (int relax = 0; relax < 6; ++relax) {
       d_p = theta * d_p1;
       const Eigen::VectorXd g_r =
           z.transpose() * (w * d_p + grad_f) + sigma * az.transpose() * (held * d_p + held_c);
-      Eigen::MatrixXd ci(static_cast<Eigen::Index>(rows.size()), m - ke);
-      Eigen::VectorXd di(static_cast<Eigen::Index>(rows.size()));
       for (std::size_t r = 0; r < rows.size(); ++r) {
         const double c = at.ineq(rows[r]);
-        ci.row(static_cast<Eigen::Index>(r)) = at.jineq.row(rows[r]) * z;
         di(static_cast<Eigen::Index>(r)) =
             -(c > 0.0 ? theta * c : c) - at.jineq.row(rows[r]).dot(d_p);
       }
       auto sub = solve_dense_qp(h_r, g_r, Eigen::MatrixXd(0, m - ke), Eigen::VectorXd(0), ci, di);
-      if (sub)
+      if (sub) {
         qp = std::move(*sub);
-      else
-        inconsistent = sub.error().reason;
+        break;
+      }
+      inconsistent = sub.error().reason;
+      theta *= 0.5;
     }
     if (!qp) return no_solution("the quadratic subproblem: " + inconsistent);
-    theta *= 2.0;  // the theta of the step
     Eigen::VectorXd d = d_p + z * qp->x;
     // Multipliers in all_constraints' order (the rows dropped have none), and the equalities'
     // from stationarity of the full model, J_E^T nu = -(W d + grad f + sigma A^T (A d + c_A)
@@ -1191,7 +1192,7 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
     double taken = 0.0;
     for (double alpha = 1.0; alpha > 1e-6 && !accepted; alpha *= 0.5) {
       Eigen::VectorXd xt = x + alpha * d;
-      AllConstraints trial = all_constraints(ev, xt, lb);
+      AllConstraints trial = all_constraints(ev, xt, bounds);
       ++out.evaluations;
       auto merit = [&](const Eigen::VectorXd& xv, const AllConstraints& a) {
         return xv(last) + rho * violation_sum(a);
@@ -1214,7 +1215,7 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
         min_norm_solve(ja, -ga, corr);
         if (corr.allFinite()) {
           const Eigen::VectorXd xc = xt + corr;
-          AllConstraints corrected = all_constraints(ev, xc, lb);
+          AllConstraints corrected = all_constraints(ev, xc, bounds);
           ++out.evaluations;
           if (merit(xc, corrected) <= merit0 + 1e-4 * slope) {
             xt = xc;
