@@ -14,7 +14,8 @@ namespace quell::shaping {
 
 namespace {
 
-void require_all_finite(const char* where, const char* name, const Eigen::MatrixXd& m) {
+template <class M>
+void require_all_finite(const char* where, const char* name, const M& m) {
   if (!m.allFinite()) fail_input(where, std::string(name) + " has an entry that is not finite");
 }
 
@@ -55,40 +56,68 @@ Expected<DenseQpSolution> solve_dense_qp(const Eigen::MatrixXd& g, const Eigen::
   const Eigen::Index ke = ce.rows(), ki = ci.rows();
   Eigen::MatrixXd nn(m, ke + ki);
   Eigen::VectorXd b(ke + ki), scale(ke + ki);
+  if (ke > 0) nn.leftCols(ke) = ce.transpose();
+  if (ki > 0) nn.rightCols(ki) = -ci.transpose();
+  b.head(ke) = de;
+  b.tail(ki) = -di;
   for (Eigen::Index i = 0; i < ke + ki; ++i) {
-    const Eigen::VectorXd row = i < ke ? Eigen::VectorXd(ce.row(i).transpose())
-                                       : Eigen::VectorXd(-ci.row(i - ke).transpose());
-    const double rhs = i < ke ? de(i) : -di(i - ke);
-    const double norm = row.norm();
+    const double norm = nn.col(i).norm();
     scale(i) = norm > 0.0 ? norm : 1.0;
-    nn.col(i) = row / scale(i);
-    b(i) = rhs / scale(i);
+    nn.col(i) /= scale(i);
+    b(i) /= scale(i);
   }
+  // G^-1 n for every constraint, formed once: each step needs the active ones and the joining one.
+  const Eigen::MatrixXd g_nn = g_inv * nn;
 
   DenseQpSolution out;
   Eigen::VectorXd x = -g_inv * a;
-  std::vector<Eigen::Index> act;  // the active constraints (columns of nn)
-  Eigen::VectorXd u;              // their multipliers: G x + a = sum u_i n_i
+  // The active constraints (columns of nn) and their multipliers u (G x + a = sum u_i n_i):
+  // independent normals, so at most m of them but for rounding on nearly dependent ones.
+  const Eigen::Index most = ke + ki;
+  std::vector<Eigen::Index> act;
+  act.reserve(static_cast<std::size_t>(most));
+  Eigen::VectorXd u_store(most), r_store(most), z(m);
+  Eigen::MatrixXd gram_store(most, most);
+  Eigen::Index q = 0;  // act.size()
+  auto u = [&] { return u_store.head(q); };
+  auto r = [&] { return r_store.head(q); };
   // z = H n_p (the primal step) and r = N* n_p (the dual step) for the active set's N:
   // N* = (N^T G^-1 N)^-1 N^T G^-1 and H = G^-1 - G^-1 N N*.
-  Eigen::VectorXd z, r;
   auto directions = [&](Eigen::Index p) {
-    const Eigen::VectorXd gn = g_inv * nn.col(p);
-    const auto q = static_cast<Eigen::Index>(act.size());
-    if (q == 0) {
-      z = gn;
-      r.resize(0);
-      return;
+    z = g_nn.col(p);
+    if (q == 0) return;
+    // The active normals' Gram matrix N^T G^-1 N (lower triangle) and N^T G^-1 n_p.
+    auto gram = gram_store.topLeftCorner(q, q);
+    auto fill = [&] {
+      for (Eigen::Index i = 0; i < q; ++i) {
+        const Eigen::Index c = act[static_cast<std::size_t>(i)];
+        r_store(i) = nn.col(c).dot(g_nn.col(p));
+        for (Eigen::Index j = 0; j <= i; ++j)
+          gram(i, j) = nn.col(c).dot(g_nn.col(act[static_cast<std::size_t>(j)]));
+      }
+    };
+    fill();
+    auto rq = r_store.head(q);
+    // Cholesky in place (no allocation per step): the Gram matrix of independent normals is
+    // positive definite; LDLT takes over where rounding on nearly dependent ones spoils that.
+    Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> chol(gram);
+    if (chol.info() == Eigen::Success) {
+      chol.solveInPlace(rq);
+    } else {
+      fill();
+      const Eigen::VectorXd rhs = rq;
+      rq = Eigen::MatrixXd(gram).selfadjointView<Eigen::Lower>().ldlt().solve(rhs);
     }
-    Eigen::MatrixXd na(m, q);
-    for (Eigen::Index j = 0; j < q; ++j) na.col(j) = nn.col(act[static_cast<std::size_t>(j)]);
-    const Eigen::MatrixXd gna = g_inv * na;
-    r = (na.transpose() * gna).ldlt().solve(na.transpose() * gn);
-    z = gn - gna * r;
+    for (Eigen::Index i = 0; i < q; ++i)
+      z.noalias() -= r_store(i) * g_nn.col(act[static_cast<std::size_t>(i)]);
   };
   auto dependent = [&](Eigen::Index p) {
     // n_p in the span of the active normals: its curvature along z is rounding.
-    return z.dot(nn.col(p)) <= 1e-12 * nn.col(p).dot(g_inv * nn.col(p));
+    return z.dot(nn.col(p)) <= 1e-12 * nn.col(p).dot(g_nn.col(p));
+  };
+  auto join = [&](Eigen::Index p, double up) {
+    act.push_back(p);
+    u_store(q++) = up;
   };
   const double tol = 1e-11;
   const int max_steps = 10 * static_cast<int>(m + ke + ki);
@@ -104,10 +133,8 @@ Expected<DenseQpSolution> solve_dense_qp(const Eigen::MatrixXd& g, const Eigen::
     }
     const double t = -s / z.dot(nn.col(p));
     x += t * z;
-    if (u.size() > 0) u -= t * r;
-    act.push_back(p);
-    u.conservativeResize(u.size() + 1);
-    u(u.size() - 1) = t;
+    u() -= t * r();
+    join(p, t);
     ++out.steps;
   }
 
@@ -134,8 +161,9 @@ Expected<DenseQpSolution> solve_dense_qp(const Eigen::MatrixXd& g, const Eigen::
       double t1 = std::numeric_limits<double>::infinity();
       std::size_t leave = act.size();
       for (std::size_t j = 0; j < act.size(); ++j)
-        if (act[j] >= ke && r(static_cast<Eigen::Index>(j)) > 0.0) {
-          const double t = u(static_cast<Eigen::Index>(j)) / r(static_cast<Eigen::Index>(j));
+        if (act[j] >= ke && r_store(static_cast<Eigen::Index>(j)) > 0.0) {
+          const double t =
+              u_store(static_cast<Eigen::Index>(j)) / r_store(static_cast<Eigen::Index>(j));
           if (t < t1) {
             t1 = t;
             leave = j;
@@ -149,20 +177,16 @@ Expected<DenseQpSolution> solve_dense_qp(const Eigen::MatrixXd& g, const Eigen::
       const double t2 = dep ? std::numeric_limits<double>::infinity() : -s / z.dot(nn.col(p));
       const double t = std::min(t1, t2);
       if (!dep) x += t * z;
-      if (u.size() > 0) u -= t * r;
+      u() -= t * r();
       up += t;
       if (t2 <= t1) {
-        act.push_back(p);
-        u.conservativeResize(u.size() + 1);
-        u(u.size() - 1) = up;
+        join(p, up);
         break;
       }
       // An inequality leaves (its multiplier is zero); p is tried again against the rest.
       act.erase(act.begin() + static_cast<std::ptrdiff_t>(leave));
-      Eigen::VectorXd kept(u.size() - 1);
-      for (Eigen::Index j = 0, k = 0; j < u.size(); ++j)
-        if (j != static_cast<Eigen::Index>(leave)) kept(k++) = u(j);
-      u = kept;
+      for (auto j = static_cast<Eigen::Index>(leave); j + 1 < q; ++j) u_store(j) = u_store(j + 1);
+      --q;
     }
   }
 
@@ -171,7 +195,7 @@ Expected<DenseQpSolution> solve_dense_qp(const Eigen::MatrixXd& g, const Eigen::
   out.ineq_multipliers = Eigen::VectorXd::Zero(ki);
   for (std::size_t j = 0; j < act.size(); ++j) {
     const Eigen::Index c = act[j];
-    const double v = u(static_cast<Eigen::Index>(j)) / scale(c);
+    const double v = u_store(static_cast<Eigen::Index>(j)) / scale(c);
     if (c < ke) {
       out.eq_multipliers(c) = -v;
     } else {
