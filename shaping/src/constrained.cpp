@@ -89,6 +89,10 @@ struct Evaluator {
   }
 
   void equality_values(const double* x, double* out, double* grad) const {
+    if (!fixed_times) {  // every unknown a variable: straight into the caller's arrays
+      evaluate_equations(problem->equalities, zeta, x, out, grad);
+      return;
+    }
     const std::vector<double> z = full(x);
     const auto e = static_cast<Eigen::Index>(equalities);
     const auto m = static_cast<Eigen::Index>(unknowns);
@@ -101,7 +105,12 @@ struct Evaluator {
   }
 
   void inequality_values(const double* x, double* out, double* grad) const {
-    const std::vector<double> z = full(x);
+    thread_local std::vector<double> z_kept;
+    const double* z = x;  // the full packed unknowns
+    if (fixed_times) {
+      z_kept = full(x);
+      z = z_kept.data();
+    }
     const auto v = static_cast<Eigen::Index>(variables());
     Eigen::Map<RowMatrix> g(grad, static_cast<Eigen::Index>(inequalities), v);
     if (grad != nullptr) g.setZero();
@@ -109,8 +118,9 @@ struct Evaluator {
     if (!problem->limits.empty()) {
       const auto nl = static_cast<Eigen::Index>(problem->limits.size());
       const auto cols = static_cast<Eigen::Index>(amp_and_time_columns());
-      RowMatrix lg(grad != nullptr ? nl : 0, grad != nullptr ? cols : 0);
-      limit_rows(limit_vectors, problem->limits, zeta, z.data(), out + k,
+      thread_local RowMatrix lg;
+      lg.resize(grad != nullptr ? nl : 0, grad != nullptr ? cols : 0);
+      limit_rows(limit_vectors, problem->limits, zeta, z, out + k,
                  grad != nullptr ? lg.data() : nullptr);
       // The vectors depend on amplitudes and times only (the first columns); zero and hump
       // ratio columns of the gradient stay 0.
@@ -198,21 +208,19 @@ struct AllConstraints {
   RowMatrix jeq, jineq;
 };
 
-AllConstraints all_constraints(const Evaluator& ev, const Eigen::VectorXd& x,
-                               const Bounds& bounds) {
+// all_constraints into `a`, its storage kept when the sizes are (the SQP's line search
+// evaluates every trial point).
+void all_constraints(const Evaluator& ev, const Eigen::VectorXd& x, const Bounds& bounds,
+                     AllConstraints& a) {
   const auto v = static_cast<Eigen::Index>(ev.variables());
-  AllConstraints a;
   a.eq.resize(static_cast<Eigen::Index>(ev.equalities));
   a.jeq.resize(a.eq.size(), v);
   ev.equality_values(x.data(), a.eq.data(), a.jeq.data());
   const auto ni = static_cast<Eigen::Index>(ev.inequalities);
   a.ineq.resize(ni + 2 * v);
-  a.jineq = RowMatrix::Zero(ni + 2 * v, v);
-  if (ni > 0) {
-    RowMatrix j(ni, v);
-    ev.inequality_values(x.data(), a.ineq.data(), j.data());
-    a.jineq.topRows(ni) = j;
-  }
+  a.jineq.setZero(ni + 2 * v, v);
+  // Row-major: the inequalities' rows are the first ni * v entries.
+  if (ni > 0) ev.inequality_values(x.data(), a.ineq.data(), a.jineq.data());
   constexpr double kNone = -std::numeric_limits<double>::infinity();
   for (Eigen::Index i = 0; i < v; ++i) {
     const double lo = bounds.lo[static_cast<std::size_t>(i)];
@@ -222,6 +230,12 @@ AllConstraints all_constraints(const Evaluator& ev, const Eigen::VectorXd& x,
     a.ineq(ni + v + i) = std::isfinite(hi) ? x(i) - hi : kNone;
     a.jineq(ni + v + i, i) = 1.0;
   }
+}
+
+AllConstraints all_constraints(const Evaluator& ev, const Eigen::VectorXd& x,
+                               const Bounds& bounds) {
+  AllConstraints a;
+  all_constraints(ev, x, bounds, a);
   return a;
 }
 
@@ -592,6 +606,48 @@ struct ActiveRows {
   }
 };
 
+// J^T (J: k x m, k <= m) factored as Q [R; 0] by Householder reflections, into `q` (m x m,
+// orthogonal: its first k columns span J's rows, the rest J's null space) and `r` (k x k, upper
+// triangular; J^T = Q_1 R). The reflections are Eigen's (each maps its column onto
+// -sign(x_0) |x| e_1), in plain loops: at these sizes (m about 11) Eigen's blocked
+// HouseholderQR and the forming of householderQ() cost several times as much, and they ran
+// at every step of the SQP and active-set solvers.
+void orthogonal_factor(const RowMatrix& j, Eigen::MatrixXd& q, Eigen::MatrixXd& r) {
+  const Eigen::Index k = j.rows(), m = j.cols();
+  thread_local Eigen::MatrixXd a, v;
+  thread_local Eigen::VectorXd scale;
+  a = j.transpose();
+  v.setZero(m, k);
+  scale.resize(k);
+  // H = I - s u u^T applied to the column y (both from row c on, len entries).
+  auto reflect = [](const double* u, double s, double* y, Eigen::Index len) {
+    double dot = 0.0;
+    for (Eigen::Index i = 0; i < len; ++i) dot += u[i] * y[i];
+    const double f = s * dot;
+    for (Eigen::Index i = 0; i < len; ++i) y[i] -= f * u[i];
+  };
+  for (Eigen::Index c = 0; c < k; ++c) {
+    const Eigen::Index len = m - c;
+    const double* x = &a(c, c);
+    double* u = &v(c, c);
+    double norm2 = 0.0;
+    for (Eigen::Index i = 0; i < len; ++i) {
+      u[i] = x[i];
+      norm2 += x[i] * x[i];
+    }
+    const double norm = std::sqrt(norm2);
+    u[0] -= x[0] >= 0.0 ? -norm : norm;
+    double uu = 0.0;
+    for (Eigen::Index i = 0; i < len; ++i) uu += u[i] * u[i];
+    scale(c) = uu > 0.0 ? 2.0 / uu : 0.0;  // no reflection for a zero column
+    for (Eigen::Index col = c; col < k; ++col) reflect(u, scale(c), &a(c, col), len);
+  }
+  r = a.topRows(k).triangularView<Eigen::Upper>();
+  q.setIdentity(m, m);
+  for (Eigen::Index c = k - 1; c >= 0; --c)  // columns before c are still e_col from row c on
+    for (Eigen::Index col = c; col < m; ++col) reflect(&v(c, c), scale(c), &q(c, col), m - c);
+}
+
 // y with (J J^T) y = rhs, by Cholesky of the small k x k Gram matrix of the rows J (k x m,
 // k < m), into `y`; false when that is not positive definite (J rank-deficient) or y is not
 // finite.
@@ -795,16 +851,15 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
       if (watched(j) && now(j) > 0.0) sol.blocked = static_cast<int>(j);
   };
   // The step's factorisations, their work space kept from step to step.
-  Eigen::HouseholderQR<Eigen::MatrixXd> qr(m, k);
+  Eigen::MatrixXd q_basis(m, m), r_unused(k, k), z(m, m - k);
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(m - k);
   for (int it = 0; it < problem.max_iterations && feasible && sol.blocked < 0; ++it) {
     if (g.lpNorm<Eigen::Infinity>() <= 1e-13 && stat.lpNorm<Eigen::Infinity>() <= 1e-11) {
       converged = true;
       break;
     }
-    qr.compute(jac.transpose());
-    const Eigen::MatrixXd z =
-        (qr.householderQ() * Eigen::MatrixXd::Identity(m, m)).rightCols(m - k);
+    orthogonal_factor(jac, q_basis, r_unused);
+    z = q_basis.rightCols(m - k);
     lagrangian_hessian();
     const Eigen::MatrixXd hr = z.transpose() * hs * z;
     es.compute(hr);
@@ -1016,11 +1071,10 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
                       bounds.hi[static_cast<std::size_t>(i)]);
   SqpSolution out;
   // The finite inequality rows of all_constraints (bounds of -inf are no rows).
-  auto finite_rows = [](const AllConstraints& a) {
-    std::vector<Eigen::Index> rows;
+  auto finite_rows = [](const AllConstraints& a, std::vector<Eigen::Index>& out_rows) {
+    out_rows.clear();
     for (Eigen::Index i = 0; i < a.ineq.size(); ++i)
-      if (std::isfinite(a.ineq(i))) rows.push_back(i);
-    return rows;
+      if (std::isfinite(a.ineq(i))) out_rows.push_back(i);
   };
   auto violation_sum = [&](const AllConstraints& a) {
     double v = a.eq.lpNorm<1>();
@@ -1029,6 +1083,7 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
     return v;
   };
   AllConstraints at = all_constraints(ev, x, bounds);
+  AllConstraints trial, corrected;  // the line search's points (storage kept; swapped into at)
   ++out.evaluations;
   Eigen::VectorXd curved_mu = Eigen::VectorXd::Zero(ke + kl);
   Eigen::MatrixXd w(m, m);
@@ -1042,9 +1097,15 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
   // r times a time step, and the linearisation holds only so far (0.5 lost the report's
   // 7 Hz example and settled fewer random requests than 0.25).
   constexpr double kMaxStep = 0.25;
-  Eigen::HouseholderQR<Eigen::MatrixXd> qr_e(m, ke);
-  Eigen::MatrixXd q_e(m, m);
+  Eigen::MatrixXd q_e(m, m), r_e(ke, ke), y_basis(m, ke), z(m, m - ke);
   std::vector<Eigen::Index> held_rows;  // the inequalities (rows of `at`) the last QP held
+  // Each iteration's matrices, kept from one to the next (Eigen reallocates only when a size
+  // changes): their allocation was a tenth of an iteration.
+  std::vector<Eigen::Index> rows;
+  RowMatrix held, j_rows_i;
+  Eigen::MatrixXd wz, hz, az, h_r, ci;
+  Eigen::VectorXd held_c, d_p1, d_p, di, g_r, d, lambda, rest, nu;
+  Eigen::LLT<Eigen::MatrixXd> llt(m - ke);
   double radius = kMaxStep;
   int crawling = 0;
   std::vector<double> violations;  // violation_sum at each iterate
@@ -1062,30 +1123,28 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
     }
     // The equalities eliminated: d = d_p + Z y, with d_p their minimum-norm step
     // (J_E d_p = -c_E) and Z an orthonormal basis of J_E's null space (QR of J_E^T = Q R).
-    qr_e.compute(at.jeq.transpose());
-    q_e = qr_e.householderQ();
-    const Eigen::MatrixXd r_e =
-        qr_e.matrixQR().topLeftCorner(ke, ke).triangularView<Eigen::Upper>();
+    orthogonal_factor(at.jeq, q_e, r_e);
     const double r_max = ke > 0 ? r_e.diagonal().cwiseAbs().maxCoeff() : 1.0;
     if (ke > 0 && !(r_e.diagonal().cwiseAbs().minCoeff() > 1e-12 * r_max))
       return no_solution("the equalities' Jacobian is rank deficient at the point");
-    const Eigen::MatrixXd y_basis = q_e.leftCols(ke), z = q_e.rightCols(m - ke);
-    const Eigen::VectorXd d_p1 =
-        y_basis * r_e.transpose().triangularView<Eigen::Lower>().solve(-at.eq);
+    y_basis = q_e.leftCols(ke);
+    z = q_e.rightCols(m - ke);
+    d_p1.noalias() = y_basis * r_e.transpose().triangularView<Eigen::Lower>().solve(-at.eq);
     // The reduced model, convex: Z^T W Z plus sigma times the squares of the inequalities the
     // last subproblem held (which leaves the curvature on their common null space, the one an
     // optimum's convergence rests on, untouched), sigma raised tenfold from 0 until it is
     // positive definite; past 1e4, its eigenvalues by magnitude, floored. The identity before
     // the first multipliers.
-    const std::vector<Eigen::Index> rows = finite_rows(at);
-    RowMatrix held(static_cast<Eigen::Index>(held_rows.size()), m);
-    Eigen::VectorXd held_c(held.rows());
+    finite_rows(at, rows);
+    held.resize(static_cast<Eigen::Index>(held_rows.size()), m);
+    held_c.resize(held.rows());
     for (std::size_t r = 0; r < held_rows.size(); ++r) {
       held.row(static_cast<Eigen::Index>(r)) = at.jineq.row(held_rows[r]);
       held_c(static_cast<Eigen::Index>(r)) = at.ineq(held_rows[r]);
     }
-    const Eigen::MatrixXd hz = z.transpose() * w * z, az = held * z;
-    Eigen::MatrixXd h_r;
+    wz = w.lazyProduct(z);  // small: no blocked products
+    hz = z.transpose().lazyProduct(wz);
+    az = held.lazyProduct(z);
     double sigma = 0.0;
     bool convex = false;
     if (it == 0) {
@@ -1093,10 +1152,11 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
       convex = true;
     }
     for (; !convex && sigma <= 1e4; sigma = sigma == 0.0 ? 1.0 : 10.0 * sigma) {
-      h_r = hz + sigma * az.transpose() * az;
-      const Eigen::LLT<Eigen::MatrixXd> llt(h_r);
-      if (llt.info() == Eigen::Success && llt.matrixL().toDenseMatrix().diagonal().minCoeff() >
-                                              1e-6 * std::sqrt(h_r.diagonal().maxCoeff())) {
+      h_r = hz;
+      h_r.noalias() += sigma * az.transpose() * az;
+      llt.compute(h_r);
+      if (llt.info() == Eigen::Success &&
+          llt.matrixLLT().diagonal().minCoeff() > 1e-6 * std::sqrt(h_r.diagonal().maxCoeff())) {
         convex = true;
         break;
       }
@@ -1114,17 +1174,18 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
     // inconsistent (far from the constraints the linearised limits and partial sums can
     // contradict each other), theta halved up to five times (Powell's relaxation: d = 0 meets
     // the constraints at theta = 0).
-    Eigen::MatrixXd ci(static_cast<Eigen::Index>(rows.size()), m - ke);
+    j_rows_i.resize(static_cast<Eigen::Index>(rows.size()), m);
     for (std::size_t r = 0; r < rows.size(); ++r)
-      ci.row(static_cast<Eigen::Index>(r)) = at.jineq.row(rows[r]) * z;
-    Eigen::VectorXd d_p, di(static_cast<Eigen::Index>(rows.size()));
+      j_rows_i.row(static_cast<Eigen::Index>(r)) = at.jineq.row(rows[r]);
+    ci = j_rows_i.lazyProduct(z);
+    di.resize(static_cast<Eigen::Index>(rows.size()));
     double theta = 1.0;
     std::optional<DenseQpSolution> qp;
     std::string inconsistent;
     for (int relax = 0; relax < 6; ++relax) {
       d_p = theta * d_p1;
-      const Eigen::VectorXd g_r =
-          z.transpose() * (w * d_p + grad_f) + sigma * az.transpose() * (held * d_p + held_c);
+      g_r.noalias() = z.transpose() * (w * d_p + grad_f);
+      g_r.noalias() += sigma * az.transpose() * (held * d_p + held_c);
       for (std::size_t r = 0; r < rows.size(); ++r) {
         const double c = at.ineq(rows[r]);
         di(static_cast<Eigen::Index>(r)) =
@@ -1139,17 +1200,19 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
       theta *= 0.5;
     }
     if (!qp) return no_solution("the quadratic subproblem: " + inconsistent);
-    Eigen::VectorXd d = d_p + z * qp->x;
+    d = d_p;
+    d.noalias() += z * qp->x;
     // Multipliers in all_constraints' order (the rows dropped have none), and the equalities'
     // from stationarity of the full model, J_E^T nu = -(W d + grad f + sigma A^T (A d + c_A)
     // + J_I^T lambda), J_E^T = Q_1 R.
-    Eigen::VectorXd lambda = Eigen::VectorXd::Zero(at.ineq.size());
+    lambda.setZero(at.ineq.size());
     for (std::size_t r = 0; r < rows.size(); ++r)
       lambda(rows[r]) = qp->ineq_multipliers(static_cast<Eigen::Index>(r));
-    const Eigen::VectorXd rest = w * d + grad_f + sigma * held.transpose() * (held * d + held_c) +
-                                 at.jineq.transpose() * lambda;
-    const Eigen::VectorXd nu =
-        -r_e.triangularView<Eigen::Upper>().solve(y_basis.transpose() * rest);
+    rest = grad_f;
+    rest.noalias() += w * d;
+    rest.noalias() += sigma * held.transpose() * (held * d + held_c);
+    rest.noalias() += at.jineq.transpose() * lambda;
+    nu.noalias() = -r_e.triangularView<Eigen::Upper>().solve(y_basis.transpose() * rest);
     const double viol = violation_sum(at);
     const double step_size = d.lpNorm<Eigen::Infinity>();
     // A violation above 1e-6 that four steps have not cut by 10 %: the iteration has stalled
@@ -1192,7 +1255,7 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
     double taken = 0.0;
     for (double alpha = 1.0; alpha > 1e-6 && !accepted; alpha *= 0.5) {
       Eigen::VectorXd xt = x + alpha * d;
-      AllConstraints trial = all_constraints(ev, xt, bounds);
+      all_constraints(ev, xt, bounds, trial);
       ++out.evaluations;
       auto merit = [&](const Eigen::VectorXd& xv, const AllConstraints& a) {
         return xv(last) + rho * violation_sum(a);
@@ -1215,18 +1278,18 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
         min_norm_solve(ja, -ga, corr);
         if (corr.allFinite()) {
           const Eigen::VectorXd xc = xt + corr;
-          AllConstraints corrected = all_constraints(ev, xc, bounds);
+          all_constraints(ev, xc, bounds, corrected);
           ++out.evaluations;
           if (merit(xc, corrected) <= merit0 + 1e-4 * slope) {
             xt = xc;
-            trial = std::move(corrected);
+            std::swap(trial, corrected);
             ok = true;
           }
         }
       }
       if (ok) {
         x = xt;
-        at = std::move(trial);
+        std::swap(at, trial);
         accepted = true;
         taken = alpha;
       }

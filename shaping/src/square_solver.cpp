@@ -372,92 +372,96 @@ void weighted_hessian(const Unknowns& z, const Layout& L, double zeta, const dou
   work.d1.resize(static_cast<std::size_t>(m));
   Eigen::Map<Eigen::VectorXcd> d0(work.d0.data(), m), d1(work.d1.data(), m);
   Eigen::Index k = 0;
-  // A sparse coefficient vector: at most two unknowns move a local variable.
-  struct Coef {
-    Eigen::Index col[2] = {-1, -1};
-    Cx c[2];
+  // Adds x at (a, b) and (b, a), or once on the diagonal.
+  auto sym = [&](Eigen::Index a, Eigen::Index b, double x) {
+    h(a, b) += x;
+    if (a != b) h(b, a) += x;
   };
-  // Adds Re(s * u v^T + s * v u^T) for u != v, or Re(s * u u^T).
-  auto add = [&](const Coef& u, const Coef& v, Cx s, bool same) {
-    for (int a = 0; a < 2; ++a)
-      for (int b = 0; b < 2; ++b) {
-        if (u.col[a] < 0 || v.col[b] < 0) continue;
-        const double x = (s * u.c[a] * v.c[b]).real();
-        h(u.col[a], v.col[b]) += x;
-        if (!same) h(v.col[b], u.col[a]) += x;
-      }
-  };
-  // Adds Re(c0 H F_0 + c1 H F_1) at ratio r (`ratio_col` < 0: fixed) for damping mode_zeta;
-  // fills d0, d1 with dF_0, dF_1 and returns F_0, F_1.
+  // Adds Re(c0 H F_0 + c1 H F_1) at ratio r (`ratio_col` < 0: fixed) for damping mode_zeta
+  // when `second` (the first pass of a hump needs F_0 and F_1 only); fills d0, d1 with dF_0,
+  // dF_1 and returns F_0, F_1. Impulse i's local variables map to the unknowns as
+  // A_i -> its amplitude column (free amplitudes), r -> ratio_col, and lambda_i by
+  // coefficients on at most two time columns: beta on tau_i (i > 0) and -zeta on tau_n (i <
+  // n - 1; tau_n's own term is beta - zeta).
   auto feature = [&](double r, Eigen::Index ratio_col, double mode_zeta, Cx c0, Cx c1, Cx& f0,
-                     Cx& f1) {
+                     Cx& f1, bool second) {
     const double q = std::sqrt(1.0 - mode_zeta * mode_zeta);
     const Cx beta(mode_zeta, q);
     d0.setZero();
     d1.setZero();
     f0 = f1 = 0.0;
-    Coef rr;
-    rr.col[0] = ratio_col;
-    rr.c[0] = 1.0;
+    double h_rr = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
       const double a = L.amp(z, i), tau = L.tau(z, i);
       const Cx lam(-mode_zeta * (tau_n - tau), q * tau);
       const Cx e = std::exp(lam * r);
-      Coef ca, cl;
-      if (L.free_amps) {
-        ca.col[0] = static_cast<Eigen::Index>(i);
-        ca.c[0] = 1.0;
-      }
+      Eigen::Index col[2] = {-1, -1};
+      Cx kc[2];
+      int nc = 0;
       if (i > 0) {
-        cl.col[0] = tau_col(i);
-        cl.c[0] = beta;
+        col[nc] = tau_col(i);
+        kc[nc++] = i + 1 == n ? beta - mode_zeta : beta;
       }
-      if (i + 1 == n) {
-        cl.c[0] -= mode_zeta;  // tau_n's own column: beta - zeta
-      } else {
-        cl.col[1] = last_col;
-        cl.c[1] = -mode_zeta;
+      if (i + 1 < n) {
+        col[nc] = last_col;
+        kc[nc++] = -mode_zeta;
       }
+      const Eigen::Index ac = L.free_amps ? static_cast<Eigen::Index>(i) : -1;
       f0 += a * e;
       f1 += a * lam * e;
-      // First derivatives (A, lambda, r) of the two terms, scattered into dF_0, dF_1.
-      const Cx g0[3] = {e, a * r * e, a * lam * e};
-      const Cx g1[3] = {lam * e, a * (1.0 + r * lam) * e, a * lam * lam * e};
-      const Coef* cs[3] = {&ca, &cl, &rr};
-      for (int u = 0; u < 3; ++u)
-        for (int j = 0; j < 2; ++j)
-          if (cs[u]->col[j] >= 0) {
-            d0(cs[u]->col[j]) += g0[u] * cs[u]->c[j];
-            d1(cs[u]->col[j]) += g1[u] * cs[u]->c[j];
-          }
-      const Cx al = c0 * r * e + c1 * (1.0 + r * lam) * e;
-      const Cx ar = c0 * lam * e + c1 * lam * lam * e;
-      const Cx ll = a * (c0 * r * r * e + c1 * (2.0 * r + r * r * lam) * e);
-      const Cx lr = a * (c0 * (1.0 + r * lam) * e + c1 * (2.0 * lam + r * lam * lam) * e);
-      const Cx rrv = a * (c0 * lam * lam * e + c1 * lam * lam * lam * e);
-      add(ca, cl, al, false);
-      add(ca, rr, ar, false);
-      add(cl, cl, ll, true);
-      add(cl, rr, lr, false);
-      add(rr, rr, rrv, true);
+      // First derivatives by (A, lambda, r) of the two terms, scattered into dF_0, dF_1.
+      const Cx g0l = a * r * e, g1l = a * (1.0 + r * lam) * e;
+      if (ac >= 0) {
+        d0(ac) += e;
+        d1(ac) += lam * e;
+      }
+      for (int u = 0; u < nc; ++u) {
+        d0(col[u]) += g0l * kc[u];
+        d1(col[u]) += g1l * kc[u];
+      }
+      if (ratio_col >= 0) {
+        d0(ratio_col) += a * lam * e;
+        d1(ratio_col) += a * lam * lam * e;
+      }
+      if (!second) continue;
+      const Cx ce = c0 * e, c1e = c1 * e;
+      const Cx al = r * ce + (1.0 + r * lam) * c1e;
+      const Cx ll = a * (r * r * ce + (2.0 * r + r * r * lam) * c1e);
+      for (int u = 0; u < nc; ++u) {
+        if (ac >= 0) sym(ac, col[u], (al * kc[u]).real());
+        for (int v = u; v < nc; ++v) sym(col[u], col[v], (ll * kc[u] * kc[v]).real());
+      }
+      if (ratio_col < 0) continue;
+      const Cx ar = lam * ce + lam * lam * c1e;
+      const Cx lr = a * ((1.0 + r * lam) * ce + (2.0 * lam + r * lam * lam) * c1e);
+      if (ac >= 0) sym(ac, ratio_col, ar.real());
+      for (int u = 0; u < nc; ++u) sym(col[u], ratio_col, (lr * kc[u]).real());
+      h_rr += (a * (lam * lam * ce + lam * lam * lam * c1e)).real();
     }
+    if (ratio_col >= 0) h(ratio_col, ratio_col) += h_rr;
   };
   auto zero_at = [&](double r, Eigen::Index ratio_col, double mode_zeta) {
     Cx f0, f1;
-    feature(r, ratio_col, mode_zeta, Cx(w[k], -w[k + 1]), 0.0, f0, f1);
+    feature(r, ratio_col, mode_zeta, Cx(w[k], -w[k + 1]), 0.0, f0, f1, true);
     k += 2;
   };
   auto hump_at = [&](double r, Eigen::Index ratio_col) {
     // The outer products need F_0, F_1 first: one pass for them (no Hessian), then the pass.
     const double w1 = w[k], w2 = w[k + 1];
     Cx f0, f1;
-    feature(r, ratio_col, zeta, 0.0, 0.0, f0, f1);
+    feature(r, ratio_col, zeta, 0.0, 0.0, f0, f1, false);
     feature(r, ratio_col, zeta, 2.0 * w1 * std::conj(f0) + w2 * std::conj(f1), w2 * std::conj(f0),
-            f0, f1);
-    for (Eigen::Index a = 0; a < m; ++a)
-      for (Eigen::Index b = 0; b < m; ++b)
-        h(a, b) += 2.0 * w1 * (std::conj(d0(a)) * d0(b)).real() +
-                   w2 * ((std::conj(d0(a)) * d1(b)).real() + (std::conj(d1(a)) * d0(b)).real());
+            f0, f1, true);
+    // Re(conj dF_0 dF_0^T) = a a^T + b b^T for dF_0 = a + ib, and likewise the cross terms.
+    for (Eigen::Index b = 0; b < m; ++b) {
+      const Cx u0 = d0(b), u1 = d1(b);
+      for (Eigen::Index a = 0; a < m; ++a) {
+        const Cx v0 = d0(a), v1 = d1(a);
+        h(a, b) += 2.0 * w1 * (v0.real() * u0.real() + v0.imag() * u0.imag()) +
+                   w2 * (v0.real() * u1.real() + v0.imag() * u1.imag() + v1.real() * u0.real() +
+                         v1.imag() * u0.imag());
+      }
+    }
     k += 2;
   };
   if (L.free_amps) ++k;  // unity gain: linear
