@@ -534,7 +534,7 @@ struct ActiveRows {
     }
   }
 
-  // The Hessian (m x m) of mu^T g, analytic (has_analytic_hessian(p->equalities)): the
+  // The Hessian (m x m) of mu^T g, analytic: the
   // equalities' by evaluate_weighted_hessian; each level row g = (C^2 + S^2) / l^2 - 1 adds
   // (2 mu / l^2) (grad C grad C^T + grad S grad S^T + C H_C + S H_S) on the amplitude and
   // time columns; partial sums are linear.
@@ -566,30 +566,11 @@ struct ActiveRows {
   RowMatrix lj;
   Eigen::MatrixXd hl;
 
-  // The Hessian of mu^T g (tau_n is linear) at x, whose rows' Jacobian is `jac`: analytic
-  // (hessian), or, for equations the analytic Hessian does not cover (has_analytic_hessian
-  // false), forward differences of J^T mu (m row evaluations, counted in `evaluations`).
-  void lagrangian_hessian(bool analytic, const Eigen::VectorXd& x, const Eigen::VectorXd& mu,
-                          const RowMatrix& jac, Eigen::MatrixXd& hs, int& evaluations) {
-    if (analytic) {
-      hessian(x, mu, hs);
-      return;
-    }
-    const auto mm = static_cast<Eigen::Index>(m);
-    hs.resize(mm, mm);
-    const Eigen::VectorXd jt_mu = jac.transpose() * mu;
-    for (Eigen::Index c = 0; c < mm; ++c) {
-      Eigen::VectorXd xp = x;
-      const double h = 1e-7 * std::max(1.0, std::abs(x(c)));
-      xp(c) += h;
-      eval(xp, fd_g, fd_jac);
-      ++evaluations;
-      hs.col(c) = (fd_jac.transpose() * mu - jt_mu) / h;
-    }
-    hs = (0.5 * (hs + hs.transpose())).eval();
+  // The Hessian of mu^T g at x (tau_n is linear: the Lagrangian's).
+  void lagrangian_hessian(const Eigen::VectorXd& x, const Eigen::VectorXd& mu,
+                          Eigen::MatrixXd& hs) {
+    hessian(x, mu, hs);
   }
-  Eigen::VectorXd fd_g;
-  RowMatrix fd_jac;
 
   // Backtracking on |g| along `step` from x (halving from 1 down to 1e-3): the first lambda
   // whose point has finite rows with |g| below `norm0`, or 0 when none does. The rows at
@@ -808,10 +789,7 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
   // rounding). Monotone in tau_n on the manifold: from a far start it descends instead of
   // trading the KKT residual's two parts against each other.
   Eigen::MatrixXd hs(m, m);
-  const bool analytic = has_analytic_hessian(eqp);
-  auto lagrangian_hessian = [&] {
-    ar.lagrangian_hessian(analytic, x, mu, jac, hs, sol.jacobian_evaluations);
-  };
+  auto lagrangian_hessian = [&] { ar.lagrangian_hessian(x, mu, hs); };
   // Minimum-norm Newton from xt onto the rows (gt, jt its rows on return): true when
   // |g| <= 1e-13 within 8 steps; false as soon as a step fails to halve |g| (Newton that close
   // to the manifold converges quadratically; a slower one means the trial point is too far
@@ -1063,7 +1041,6 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
   curved.equalities = eqp;
   curved.at_level = problem.limits;
   ActiveRows ar = rows_of(curved, zeta);
-  const bool analytic = has_analytic_hessian(eqp);
 
   Eigen::VectorXd x(m);
   for (Eigen::Index i = 0; i < m; ++i)
@@ -1089,8 +1066,6 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
   Eigen::MatrixXd w(m, m);
   Eigen::VectorXd grad_f = Eigen::VectorXd::Zero(m);
   grad_f(last) = 1.0;
-  Eigen::VectorXd g_rows;
-  RowMatrix j_rows;
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(m);
   double rho = 1.0;
   // The longest step in the packed unknowns: a limit at a high mode r turns its phasor by
@@ -1115,11 +1090,7 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
     if (it == 0) {
       w.setZero();
     } else {
-      if (!analytic) {
-        ar.eval(x, g_rows, j_rows);
-        ++out.evaluations;
-      }
-      ar.lagrangian_hessian(analytic, x, curved_mu, j_rows, w, out.evaluations);
+      ar.lagrangian_hessian(x, curved_mu, w);
     }
     // The equalities eliminated: d = d_p + Z y, with d_p their minimum-norm step
     // (J_E d_p = -c_E) and Z an orthonormal basis of J_E's null space (QR of J_E^T = Q R).

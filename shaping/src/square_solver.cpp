@@ -445,6 +445,53 @@ void weighted_hessian(const Unknowns& z, const Layout& L, double zeta, const dou
     feature(r, ratio_col, mode_zeta, Cx(w[k], -w[k + 1]), 0.0, f0, f1, true);
     k += 2;
   };
+  // The frequency-derivative rows at a fixed ratio r: the moments M_d = sum A_i g_i with
+  // g_i = rho_i^d E_i, rho_i = tau_i / tau_n, E_i = exp(lambda_i r) (fill_jacobian's
+  // zero_with_derivatives), d = 1..derivatives after the zero row pair (d = 0, zero_at). Each
+  // impulse's term depends on A_i, tau_i and tau_n: second derivatives A g_xy and cross terms
+  // g_x, with g_xy = w_xy E + w_x E_y + w_y E_x + w E_xy (w = rho^d; E_x = r (dlambda/dx) E).
+  // The first impulse (rho = 0) has no term for d >= 1, the last (rho = 1) only tau_n's.
+  auto moments_at = [&](double r, double mode_zeta, int derivatives) {
+    zero_at(r, -1, mode_zeta);
+    const double q = std::sqrt(1.0 - mode_zeta * mode_zeta);
+    const Cx beta(mode_zeta, q);
+    const double tn = std::max(tau_n, 1e-300);
+    for (int d = 1; d <= derivatives; ++d) {
+      const Cx c(w[k], -w[k + 1]);
+      const double dd = d;
+      for (std::size_t i = 1; i < n; ++i) {
+        const double a = L.amp(z, i), tau = L.tau(z, i);
+        const Eigen::Index ac = L.free_amps ? static_cast<Eigen::Index>(i) : -1;
+        const Cx lam(-mode_zeta * (tau_n - tau), q * tau);
+        const Cx e = std::exp(lam * r);
+        if (i + 1 == n) {  // rho = 1: g = E, E' = r i q E by tau_n
+          const Cx e1 = r * Cx(0.0, q) * e;
+          if (ac >= 0) sym(ac, last_col, (c * e1).real());
+          h(last_col, last_col) += (c * a * r * Cx(0.0, q) * e1).real();
+          continue;
+        }
+        const double rho = tau / tn;
+        const double w0 = std::pow(rho, d), wi = dd * std::pow(rho, d - 1) / tn, wn = -dd * w0 / tn,
+                     wii = d >= 2 ? dd * (dd - 1) * std::pow(rho, d - 2) / (tn * tn) : 0.0,
+                     win = -dd * dd * std::pow(rho, d - 1) / (tn * tn),
+                     wnn = dd * (dd + 1) * w0 / (tn * tn);
+        const Cx ei = r * beta, en = -r * mode_zeta;  // E_x / E by tau_i and tau_n
+        const Cx gi = (wi + w0 * ei) * e, gn = (wn + w0 * en) * e;
+        const Cx gii = (wii + 2.0 * wi * ei + w0 * ei * ei) * e;
+        const Cx gin = (win + wi * en + wn * ei + w0 * ei * en) * e;
+        const Cx gnn = (wnn + 2.0 * wn * en + w0 * en * en) * e;
+        const Eigen::Index ti = tau_col(i);
+        if (ac >= 0) {
+          sym(ac, ti, (c * gi).real());
+          sym(ac, last_col, (c * gn).real());
+        }
+        h(ti, ti) += (c * a * gii).real();
+        sym(ti, last_col, (c * a * gin).real());
+        h(last_col, last_col) += (c * a * gnn).real();
+      }
+      k += 2;
+    }
+  };
   auto hump_at = [&](double r, Eigen::Index ratio_col) {
     // The outer products need F_0, F_1 first: one pass for them (no Hessian), then the pass.
     const double w1 = w[k], w2 = w[k + 1];
@@ -466,11 +513,12 @@ void weighted_hessian(const Unknowns& z, const Layout& L, double zeta, const dou
   };
   if (L.free_amps) ++k;  // unity gain: linear
   if (p.at_model == ModelCondition::kZero) {
-    zero_at(1.0, -1, zeta);
+    moments_at(1.0, zeta, p.model_derivatives);
   } else if (p.at_model == ModelCondition::kHump) {
     hump_at(1.0, -1);
   }
-  for (const ExtraModeZero& mode : p.extra_modes) zero_at(mode.ratio, -1, mode.zeta);
+  for (const ExtraModeZero& mode : p.extra_modes)
+    moments_at(mode.ratio, mode.zeta, mode.derivatives);
   for (std::size_t j = 0; j < p.free_zeros; ++j) {
     const auto c = static_cast<Eigen::Index>(L.zero_offset() + j);
     zero_at(z(c), c, zeta);
@@ -700,18 +748,8 @@ void evaluate_equations(const SquareProblem& problem, double zeta, const double*
   fill_jacobian(z, L, zeta, jac, values);
 }
 
-bool has_analytic_hessian(const SquareProblem& problem) {
-  if (problem.at_model == ModelCondition::kZero && problem.model_derivatives > 0) return false;
-  return std::none_of(problem.extra_modes.begin(), problem.extra_modes.end(),
-                      [](const ExtraModeZero& m) { return m.derivatives > 0; });
-}
-
 void evaluate_weighted_hessian(const SquareProblem& problem, double zeta, const double* unknowns,
                                const double* weights, double* hessian) {
-  if (!has_analytic_hessian(problem))
-    fail_input("shaping::evaluate_weighted_hessian",
-               "the problem has zero frequency derivatives (model_derivatives or "
-               "extra_modes.derivatives > 0), which the analytic Hessian does not cover");
   const Layout L = layout_of(problem);
   const auto m = static_cast<Eigen::Index>(L.unknowns());
   const Eigen::Map<const Eigen::VectorXd> z(unknowns, m);

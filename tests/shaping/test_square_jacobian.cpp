@@ -267,7 +267,8 @@ TEST(SquareJacobian, RigidBodyParametersAreValidated) {
 // The analytic Hessian of a weighted sum of the equations (evaluate_weighted_hessian, the
 // active-set solver's Lagrangian) against central differences of the analytic Jacobian, on
 // seeded random states and weights: every term (amplitude, time, tau_n, ratio columns; zero,
-// hump, extra-mode and rigid-body rows) is exercised, so a wrong term fails here.
+// hump, frequency-derivative, extra-mode and rigid-body rows) is exercised, so a wrong term
+// fails here.
 TEST(WeightedHessian, MatchesDifferencesOfTheJacobian) {
   using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   std::vector<SquareProblem> problems;
@@ -304,12 +305,34 @@ TEST(WeightedHessian, MatchesDifferencesOfTheJacobian) {
     p.rigid_body = RigidBody::kConstantVelocity;
     problems.push_back(p);
   }
+  {
+    SquareProblem p;  // ZVD-like: free amplitudes, the first frequency derivative at the model
+    p.impulses = 5;
+    p.at_model = ModelCondition::kZero;
+    p.model_derivatives = 1;
+    problems.push_back(p);
+  }
+  {
+    SquareProblem p;  // ZVDD at the model and a ZVD at a damped extra mode, fixed amplitudes
+    p.impulses = 6;
+    p.at_model = ModelCondition::kZero;
+    p.model_derivatives = 2;
+    p.fixed_amplitudes = {0.5, -1.0, 1.5, -1.0, 0.5, 0.5};
+    p.extra_modes = {{2.3, 0.05, 1}};
+    problems.push_back(p);
+  }
+  {
+    SquareProblem p;  // an extra mode's second and third derivatives beside a hump
+    p.impulses = 6;
+    p.at_model = ModelCondition::kHump;
+    p.extra_modes = {{0.7, 0.1, 3}};
+    problems.push_back(p);
+  }
   const unsigned seed = 7301;
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> weight(-2.0, 2.0), zeta(0.0, 0.2);
   for (std::size_t c = 0; c < problems.size(); ++c) {
     const SquareProblem& p = problems[c];
-    ASSERT_TRUE(has_analytic_hessian(p));
     const std::size_t m = unknown_count(p), e = equation_count(p);
     for (int trial = 0; trial < 5; ++trial) {
       SCOPED_TRACE("seed " + std::to_string(seed) + " problem " + std::to_string(c) + " trial " +
@@ -339,13 +362,6 @@ TEST(WeightedHessian, MatchesDifferencesOfTheJacobian) {
       }
     }
   }
-  SquareProblem d;
-  d.impulses = 4;
-  d.model_derivatives = 1;
-  EXPECT_FALSE(has_analytic_hessian(d));
-  std::vector<double> z(unknown_count(d), 0.5), w(equation_count(d), 1.0), h(16 * 16);
-  EXPECT_THROW(evaluate_weighted_hessian(d, 0.0, z.data(), w.data(), h.data()),
-               std::invalid_argument);
 }
 
 TEST(SquareJacobian, JacobianPassValuesEqualTheResiduals) {

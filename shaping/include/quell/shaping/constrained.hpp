@@ -149,9 +149,8 @@ struct ActiveSetSolution {
 /// kept when tau_n falls): monotone in tau_n, quadratic near a regular minimum. Where that does
 /// not converge (the restore stalled off the rows, or the descent stopped short), Newton on
 /// the KKT conditions from the restored start, backtracked on the KKT residual. The Hessian
-/// of the Lagrangian is analytic (evaluate_weighted_hessian), or forward differences of the
-/// analytic Jacobians when the equalities have zero frequency derivatives (see
-/// has_analytic_hessian). No solution when neither converges (|g| <= 1e-12,
+/// of the Lagrangian is analytic (evaluate_weighted_hessian). No solution when neither
+/// converges (|g| <= 1e-12,
 /// stationarity <= 1e-9). The caller checks what the active set
 /// leaves out (positivity, order, the band) and the multipliers' signs: a KKT point is only a
 /// candidate until verified.
@@ -185,8 +184,8 @@ struct SqpSolution {
 /// Minimum tau_n for a ConstrainedProblem with the kMinLength objective by sequential
 /// quadratic programming from `start`. At each point: the equalities eliminated (their
 /// minimum-norm step plus an orthonormal basis of their null space), the exact Hessian of the
-/// Lagrangian reduced onto that null space (analytic, or forward differences of the analytic
-/// Jacobians as in solve_min_length_active; made convex by adding the squares of the
+/// Lagrangian reduced onto that null space (analytic, evaluate_weighted_hessian; made convex
+/// by adding the squares of the
 /// inequalities the last subproblem held, which leaves the curvature on their null space and
 /// so the convergence rate alone, or by taking eigenvalues by magnitude), every inequality
 /// linearised (limits, partial sums, ordered times, bounds), and the subproblem solved by

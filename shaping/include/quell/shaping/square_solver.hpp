@@ -130,13 +130,9 @@ SquareState unpack_state(const SquareProblem& problem, const std::vector<double>
 void evaluate_equations(const SquareProblem& problem, double zeta, const double* unknowns,
                         double* values, double* jacobian_row_major);
 
-/// Whether evaluate_weighted_hessian covers the problem: every equation but the zero frequency
-/// derivatives (model_derivatives > 0 with kZero, extra_modes with derivatives > 0).
-bool has_analytic_hessian(const SquareProblem& problem);
 /// The analytic Hessian (unknown_count x unknown_count, symmetric) of sum_k weights[k] f_k at
 /// the packed unknowns, f the equations of evaluate_equations (weights has equation_count
-/// values): the Hessian of a Lagrangian. Throws std::invalid_argument when
-/// !has_analytic_hessian(problem).
+/// values), every kind of equation included: the Hessian of a Lagrangian.
 void evaluate_weighted_hessian(const SquareProblem& problem, double zeta, const double* unknowns,
                                const double* weights, double* hessian);
 
