@@ -67,7 +67,7 @@ Expected<DenseQpSolution> solve_dense_qp(const Eigen::MatrixXd& g, const Eigen::
     b(i) /= scale(i);
   }
   // G^-1 n for every constraint, formed once: each step needs the active ones and the joining one.
-  const Eigen::MatrixXd g_nn = g_inv * nn;
+  const Eigen::MatrixXd g_nn = g_inv.lazyProduct(nn);  // small: no blocked product
 
   DenseQpSolution out;
   Eigen::VectorXd x = -g_inv * a;
@@ -76,7 +76,7 @@ Expected<DenseQpSolution> solve_dense_qp(const Eigen::MatrixXd& g, const Eigen::
   const Eigen::Index most = ke + ki;
   std::vector<Eigen::Index> act;
   act.reserve(static_cast<std::size_t>(most));
-  Eigen::VectorXd u_store(most), r_store(most), z(m);
+  Eigen::VectorXd u_store(most), r_store(most), z(m), slack(most);
   Eigen::MatrixXd gram_store(most, most);
   Eigen::Index q = 0;  // act.size()
   auto u = [&] { return u_store.head(q); };
@@ -142,9 +142,10 @@ Expected<DenseQpSolution> solve_dense_qp(const Eigen::MatrixXd& g, const Eigen::
     // The most violated inequality.
     Eigen::Index p = -1;
     double worst = -tol * (1.0 + x.lpNorm<Eigen::Infinity>());
+    slack.noalias() = nn.transpose() * x;  // every row's n^T x at once
     for (Eigen::Index i = ke; i < ke + ki; ++i) {
       if (std::find(act.begin(), act.end(), i) != act.end()) continue;
-      const double s = nn.col(i).dot(x) - b(i);
+      const double s = slack(i) - b(i);
       if (s < worst) {
         worst = s;
         p = i;
