@@ -46,16 +46,31 @@ Expected<DenseQpSolution> solve_dense_qp(const Eigen::MatrixXd& g, const Eigen::
   require_all_finite(kWhere, "de", de);
   require_all_finite(kWhere, "Ci", ci);
   require_all_finite(kWhere, "di", di);
-  const Eigen::LLT<Eigen::MatrixXd> llt(g);
+  // The work space, kept per thread (Eigen reallocates only when a size changes): the SQP
+  // solves one programme of the same shape per iteration, and allocating these each time was
+  // a tenth of a limited negative ZV design.
+  thread_local struct {
+    Eigen::LLT<Eigen::MatrixXd> llt;
+    Eigen::MatrixXd g_inv, nn, g_nn, gram_store;
+    Eigen::VectorXd b, scale, x, u_store, r_store, z, slack;
+    std::vector<Eigen::Index> act;
+  } work;
+  Eigen::LLT<Eigen::MatrixXd>& llt = work.llt;
+  llt.compute(g);
   if (llt.info() != Eigen::Success)
     fail_input(kWhere, "G is not positive definite (its Cholesky factorisation fails)");
-  const Eigen::MatrixXd g_inv = llt.solve(Eigen::MatrixXd::Identity(m, m));
+  Eigen::MatrixXd& g_inv = work.g_inv;
+  g_inv.setIdentity(m, m);
+  llt.solveInPlace(g_inv);
 
   // Every constraint as n^T x >= b (an equality n^T x = b), the rows scaled to unit norm so
   // one tolerance serves all: the equalities first, then the inequalities (n = -Ci_i, b = -di_i).
   const Eigen::Index ke = ce.rows(), ki = ci.rows();
-  Eigen::MatrixXd nn(m, ke + ki);
-  Eigen::VectorXd b(ke + ki), scale(ke + ki);
+  Eigen::MatrixXd& nn = work.nn;
+  Eigen::VectorXd &b = work.b, &scale = work.scale;
+  nn.resize(m, ke + ki);
+  b.resize(ke + ki);
+  scale.resize(ke + ki);
   if (ke > 0) nn.leftCols(ke) = ce.transpose();
   if (ki > 0) nn.rightCols(ki) = -ci.transpose();
   b.head(ke) = de;
@@ -67,17 +82,26 @@ Expected<DenseQpSolution> solve_dense_qp(const Eigen::MatrixXd& g, const Eigen::
     b(i) /= scale(i);
   }
   // G^-1 n for every constraint, formed once: each step needs the active ones and the joining one.
-  const Eigen::MatrixXd g_nn = g_inv.lazyProduct(nn);  // small: no blocked product
+  Eigen::MatrixXd& g_nn = work.g_nn;
+  g_nn = g_inv.lazyProduct(nn);  // small: no blocked product
 
   DenseQpSolution out;
-  Eigen::VectorXd x = -g_inv * a;
+  Eigen::VectorXd& x = work.x;
+  x.noalias() = -g_inv * a;
   // The active constraints (columns of nn) and their multipliers u (G x + a = sum u_i n_i):
   // independent normals, so at most m of them but for rounding on nearly dependent ones.
   const Eigen::Index most = ke + ki;
-  std::vector<Eigen::Index> act;
+  std::vector<Eigen::Index>& act = work.act;
+  act.clear();
   act.reserve(static_cast<std::size_t>(most));
-  Eigen::VectorXd u_store(most), r_store(most), z(m), slack(most);
-  Eigen::MatrixXd gram_store(most, most);
+  Eigen::VectorXd &u_store = work.u_store, &r_store = work.r_store, &z = work.z,
+                  &slack = work.slack;
+  u_store.resize(most);
+  r_store.resize(most);
+  z.resize(m);
+  slack.resize(most);
+  Eigen::MatrixXd& gram_store = work.gram_store;
+  gram_store.resize(most, most);
   Eigen::Index q = 0;  // act.size()
   auto u = [&] { return u_store.head(q); };
   auto r = [&] { return r_store.head(q); };
