@@ -160,21 +160,18 @@ std::vector<Case> ls_qp_cases(bool slsqp) {
   return c;
 }
 
-// Negative EI with (limited) and without a 50% limit at 5, 7, 9 Hz; *fast counts the limited
-// designs the fast path answered (SQP, or the active-set loop after it), not SLSQP.
-std::vector<Case> negative_limited_cases(bool limited, quell::shaping::BandSolver solver,
-                                         int* fast) {
+// Negative shapers of `kind` (P = 1, zeta 0 and 0.05) with (limited) and without a 50% limit
+// at 5, 7, 9 Hz; *fast counts the limited designs the fast path answered (SQP, or the
+// active-set loop after it), not SLSQP.
+std::vector<Case> negative_limited_cases(quell::shaping::NegativeKind kind, bool limited,
+                                         quell::shaping::BandSolver solver, int* fast) {
   std::vector<Case> c;
   for (double f_hi : {5.0, 7.0, 9.0})
     for (double z : {0.0, 0.05})
       c.push_back([=] {
         const std::vector<quell::shaping::ModeLimit> lim{{f_hi, 0.0, 0.5}};
-        if (!limited)
-          return quell::shaping::solve_negative(quell::shaping::NegativeKind::kEi, 1.0, z, 1.0,
-                                                0.05)
-              .has_value();
-        const auto r = quell::shaping::solve_negative_limited(quell::shaping::NegativeKind::kEi,
-                                                              1.0, z, 1.0, 0.05, lim, solver);
+        if (!limited) return quell::shaping::solve_negative(kind, 1.0, z, 1.0, 0.05).has_value();
+        const auto r = quell::shaping::solve_negative_limited(kind, 1.0, z, 1.0, 0.05, lim, solver);
         if (r && (r->solver == "sqp" || r->solver == "active-set")) ++*fast;
         return r.has_value();
       });
@@ -302,22 +299,39 @@ void BM_Ls_Qp(benchmark::State& s) {
 void BM_Ls_Slsqp(benchmark::State& s) {
   run_grid(s, ls_qp_cases(true));
 }
-void negative_limited_grid(benchmark::State& s, bool limited, quell::shaping::BandSolver solver) {
+void negative_limited_grid(benchmark::State& s, quell::shaping::NegativeKind kind, bool limited,
+                           quell::shaping::BandSolver solver) {
   int fast = 0;
-  run_grid(s, negative_limited_cases(limited, solver, &fast));
+  run_grid(s, negative_limited_cases(kind, limited, solver, &fast));
   if (limited) set_fast_share(s, fast, 6);
 }
+constexpr auto kNegZv = quell::shaping::NegativeKind::kZv;
+constexpr auto kNegZvd = quell::shaping::NegativeKind::kZvd;
+constexpr auto kNegEi = quell::shaping::NegativeKind::kEi;
 void BM_Design_NegEi_Limited(benchmark::State& s) {
-  negative_limited_grid(s, true, quell::shaping::BandSolver::kFast);
+  negative_limited_grid(s, kNegEi, true, quell::shaping::BandSolver::kFast);
 }
 void BM_Design_NegEi_Limited_Slsqp(benchmark::State& s) {
-  negative_limited_grid(s, true, quell::shaping::BandSolver::kSlsqp);
+  negative_limited_grid(s, kNegEi, true, quell::shaping::BandSolver::kSlsqp);
 }
 void BM_Design_NegEi_Limited_Thorough(benchmark::State& s) {
-  negative_limited_grid(s, true, quell::shaping::BandSolver::kThorough);
+  negative_limited_grid(s, kNegEi, true, quell::shaping::BandSolver::kThorough);
 }
 void BM_Design_NegEi_Unlimited(benchmark::State& s) {
-  negative_limited_grid(s, false, quell::shaping::BandSolver::kFast);
+  negative_limited_grid(s, kNegEi, false, quell::shaping::BandSolver::kFast);
+}
+// The same limits on the negative ZV and ZVD (3 and 5 impulses, no free zeros).
+void BM_Design_NegZv_Limited(benchmark::State& s) {
+  negative_limited_grid(s, kNegZv, true, quell::shaping::BandSolver::kFast);
+}
+void BM_Design_NegZv_Limited_Slsqp(benchmark::State& s) {
+  negative_limited_grid(s, kNegZv, true, quell::shaping::BandSolver::kSlsqp);
+}
+void BM_Design_NegZvd_Limited(benchmark::State& s) {
+  negative_limited_grid(s, kNegZvd, true, quell::shaping::BandSolver::kFast);
+}
+void BM_Design_NegZvd_Limited_Slsqp(benchmark::State& s) {
+  negative_limited_grid(s, kNegZvd, true, quell::shaping::BandSolver::kSlsqp);
 }
 void BM_Design_NegEi_Limited_SqpOneStart(benchmark::State& s) {
   run_grid(s, one_start_cases(true));
@@ -382,6 +396,10 @@ BENCHMARK(BM_Design_NegEi_Limited)->Unit(benchmark::kMillisecond)->Iterations(3)
 BENCHMARK(BM_Design_NegEi_Limited_Slsqp)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_Design_NegEi_Limited_Thorough)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_Design_NegEi_Unlimited)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Design_NegZv_Limited)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_Design_NegZv_Limited_Slsqp)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_Design_NegZvd_Limited)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_Design_NegZvd_Limited_Slsqp)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_Design_NegEi_Limited_SqpOneStart)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Design_NegEi_Limited_SlsqpOneStart)->Unit(benchmark::kMillisecond);
 
@@ -415,6 +433,12 @@ const bool r11 = quell::bench::register_ratio(
 const bool r12 = quell::bench::register_ratio(
     {"BM_Design_NegEi_Limited_SqpOneStart", "BM_Design_NegEi_Limited_SlsqpOneStart",
      "limited negative EI grid, one start each: SQP (exact Hessian, dense QP) vs SLSQP"});
+const bool r13 = quell::bench::register_ratio(
+    {"BM_Design_NegZv_Limited/iterations:3", "BM_Design_NegZv_Limited_Slsqp/iterations:1",
+     "limited negative ZV: fast path vs SLSQP only, same problems"});
+const bool r14 = quell::bench::register_ratio(
+    {"BM_Design_NegZvd_Limited/iterations:3", "BM_Design_NegZvd_Limited_Slsqp/iterations:1",
+     "limited negative ZVD: fast path vs SLSQP only, same problems"});
 const bool r6 = quell::bench::register_ratio(
     {"BM_Ls_Qp", "BM_Ls_Slsqp", "ls grid: exact active-set QP vs SLSQP on the same problems"});
 const bool r3 =
