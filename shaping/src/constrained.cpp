@@ -1018,7 +1018,8 @@ Expected<ActiveSetSolution> solve_active_set(const ActiveSetProblem& problem, do
 
 Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, double frequency_hz,
                                            double zeta, const SquareState& start,
-                                           int max_iterations) {
+                                           int max_iterations,
+                                           const std::vector<SquareState>& known) {
   constexpr const char* kWhere = "shaping::solve_min_length_sqp";
   const SquareProblem& eqp = problem.equalities;
   check_free_amplitude_problem(kWhere, frequency_hz, zeta, eqp, problem.limits, "limits");
@@ -1042,6 +1043,14 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
   curved.at_level = problem.limits;
   ActiveRows ar = rows_of(curved, zeta);
 
+  std::vector<Eigen::VectorXd> known_x;  // the known points, packed
+  for (const SquareState& k : known) {
+    const std::vector<double> z = pack_state(eqp, k, frequency_hz);
+    known_x.emplace_back(Eigen::Map<const Eigen::VectorXd>(z.data(), m));
+  }
+  // Near a known point: within its quadratic basin, where the iteration would end at it (over
+  // 1200 random limited requests no answer changed at 0.1 / 1 either).
+  constexpr double kKnownDistance = 0.05, kKnownViolation = 0.5;
   Eigen::VectorXd x(m);
   for (Eigen::Index i = 0; i < m; ++i)
     x(i) = std::clamp(ev.fixed[static_cast<std::size_t>(i)], bounds.lo[static_cast<std::size_t>(i)],
@@ -1185,6 +1194,10 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
     rest.noalias() += at.jineq.transpose() * lambda;
     nu.noalias() = -r_e.triangularView<Eigen::Upper>().solve(y_basis.transpose() * rest);
     const double viol = violation_sum(at);
+    if (viol < kKnownViolation)
+      for (const Eigen::VectorXd& k : known_x)
+        if ((x - k).lpNorm<Eigen::Infinity>() < kKnownDistance)
+          return no_solution("reaches a known point");
     const double step_size = d.lpNorm<Eigen::Infinity>();
     // A violation above 1e-6 that four steps have not cut by 10 %: the iteration has stalled
     // off the constraints (where it converges, the violation falls faster than that).

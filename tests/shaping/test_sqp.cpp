@@ -71,6 +71,27 @@ TEST(Sqp, ReachesTheTimeOptimalNegativeShapers) {
   }
 }
 
+TEST(Sqp, StopsNearAKnownPoint) {
+  // A second start that falls into a first's basin stops there ("reaches a known point"); a
+  // known point elsewhere changes nothing.
+  const qs::ImpulseSequence zv = qs::negative_zv_undamped(1.0, 1.0);
+  const qs::ConstrainedProblem c = negative_problem(3, 0, 1.0);
+  const auto first = qs::solve_min_length_sqp(c, 1.0, 0.0, perturbed(zv, 1.15, 0.8));
+  ASSERT_TRUE(first.has_value()) << first.error().reason;
+  const auto again =
+      qs::solve_min_length_sqp(c, 1.0, 0.0, perturbed(zv, 1.1, 0.85), 40, {first->state});
+  ASSERT_FALSE(again.has_value());
+  EXPECT_NE(again.error().reason.find("reaches a known point"), std::string::npos)
+      << again.error().reason;
+  qs::SquareState elsewhere = first->state;
+  for (qs::Impulse& i : elsewhere.impulses) i.time_s *= 1.5;
+  const auto alone =
+      qs::solve_min_length_sqp(c, 1.0, 0.0, perturbed(zv, 1.1, 0.85), 40, {elsewhere});
+  ASSERT_TRUE(alone.has_value()) << alone.error().reason;
+  for (std::size_t i = 0; i < 3; ++i)
+    EXPECT_NEAR(alone->state.impulses[i].time_s, first->state.impulses[i].time_s, 1e-9);
+}
+
 TEST(Sqp, AgreesWithKktNewtonAndSlsqpOnSeededLimitedRequests) {
   // Limited negative shapers (the report's high-mode protection): SQP from the unlimited
   // shaper. Its point must meet every constraint; KKT Newton on the active set it reports

@@ -198,12 +198,17 @@ struct SqpSolution {
 /// 1e-10. No solution when a subproblem stays inconsistent, the line search fails, three steps
 /// in a row are cut to 1/16 or less, the violation (above 1e-6) falls by under 10 % in four
 /// iterations, or `max_iterations` pass. A local method, like SLSQP: the caller verifies the
-/// point (and may settle it on the returned active set). Throws std::invalid_argument as
+/// point (and may settle it on the returned active set). `known`: points other starts reached
+/// (states of the same problem); an iterate within 0.05 of one of them (packed unknowns,
+/// infinity norm) with the violation (L1) below 0.5 ends the run with no solution ("reaches a
+/// known point"), as a second start in a first's basin adds nothing. Throws
+/// std::invalid_argument as
 /// solve_constrained, for another objective, max_iterations outside [1, 1000], or as many
 /// equalities as unknowns.
 Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, double frequency_hz,
                                            double zeta, const SquareState& start,
-                                           int max_iterations = 40);
+                                           int max_iterations = 40,
+                                           const std::vector<SquareState>& known = {});
 
 /// Solves from `start` (same unknowns as the problem). Throws std::invalid_argument for a
 /// malformed problem (fixed amplitudes, bad limits, least squares without samples); no
