@@ -1051,6 +1051,15 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
   // Near a known point: within its quadratic basin, where the iteration would end at it (over
   // 1200 random limited requests no answer changed at 0.1 / 1 either).
   constexpr double kKnownDistance = 0.05, kKnownViolation = 0.5;
+  // Near the constraints (L1 violation below 0.2) and longer than the shortest known point for
+  // three iterations in a row: a start that is not winning (the limited negative EI's second
+  // starts crawl like this for up to 18 iterations before they stall; over 1200 random
+  // requests no answer changed, nor at 0.5).
+  constexpr int kNoShorterIterations = 3;
+  constexpr double kNoShorterViolation = 0.2;
+  double shortest_known = std::numeric_limits<double>::infinity();
+  for (const Eigen::VectorXd& k : known_x) shortest_known = std::min(shortest_known, k(last));
+  int no_shorter = 0;
   Eigen::VectorXd x(m);
   for (Eigen::Index i = 0; i < m; ++i)
     x(i) = std::clamp(ev.fixed[static_cast<std::size_t>(i)], bounds.lo[static_cast<std::size_t>(i)],
@@ -1198,6 +1207,8 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
       for (const Eigen::VectorXd& k : known_x)
         if ((x - k).lpNorm<Eigen::Infinity>() < kKnownDistance)
           return no_solution("reaches a known point");
+    no_shorter = viol < kNoShorterViolation && x(last) > shortest_known ? no_shorter + 1 : 0;
+    if (no_shorter >= kNoShorterIterations) return no_solution("no shorter than a known point");
     const double step_size = d.lpNorm<Eigen::Infinity>();
     // A violation above 1e-6 that four steps have not cut by 10 %: the iteration has stalled
     // off the constraints (where it converges, the violation falls faster than that).

@@ -502,7 +502,9 @@ Expected<NegativeSolution> solve_negative_limited(NegativeKind kind, double freq
     // also checks the multipliers' signs; the shortest verified answer kept.
     // The points SQP converged to: a later start that comes near one stops there (most second
     // starts of a negative ZV or ZVD end where the first did; over 150 random requests the
-    // median limited ZV design took 17 % fewer instructions, ZVD 14 %, no answer changed).
+    // median limited ZV design took 17 % fewer instructions, ZVD 14 %, no answer changed), and
+    // so does one that stays longer than the shortest (the EI's crawling second starts: the
+    // bench grid's median design 18 % fewer).
     std::vector<SquareState> reached;
     auto sqp_from = [&](std::size_t from, double k) {
       auto sq = solve_min_length_sqp(c, frequency_hz, zeta, scaled_start(from, k), kSqpIterations,

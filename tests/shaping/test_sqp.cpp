@@ -72,8 +72,9 @@ TEST(Sqp, ReachesTheTimeOptimalNegativeShapers) {
 }
 
 TEST(Sqp, StopsNearAKnownPoint) {
-  // A second start that falls into a first's basin stops there ("reaches a known point"); a
-  // known point elsewhere changes nothing.
+  // A second start that falls into a first's basin stops there ("reaches a known point"), and
+  // one that stays longer than a known point near the constraints gives up; a longer known
+  // point elsewhere changes nothing.
   const qs::ImpulseSequence zv = qs::negative_zv_undamped(1.0, 1.0);
   const qs::ConstrainedProblem c = negative_problem(3, 0, 1.0);
   const auto first = qs::solve_min_length_sqp(c, 1.0, 0.0, perturbed(zv, 1.15, 0.8));
@@ -83,6 +84,15 @@ TEST(Sqp, StopsNearAKnownPoint) {
   ASSERT_FALSE(again.has_value());
   EXPECT_NE(again.error().reason.find("reaches a known point"), std::string::npos)
       << again.error().reason;
+  // A known point far away and shorter than anything here: the run is not winning.
+  qs::SquareState shorter = first->state;
+  for (qs::Impulse& i : shorter.impulses) i.time_s *= 0.5;
+  const auto losing =
+      qs::solve_min_length_sqp(c, 1.0, 0.0, perturbed(zv, 1.1, 0.85), 40, {shorter});
+  ASSERT_FALSE(losing.has_value());
+  EXPECT_NE(losing.error().reason.find("no shorter than a known point"), std::string::npos)
+      << losing.error().reason;
+  // Far away and longer: nothing changes.
   qs::SquareState elsewhere = first->state;
   for (qs::Impulse& i : elsewhere.impulses) i.time_s *= 1.5;
   const auto alone =

@@ -201,7 +201,9 @@ struct SqpSolution {
 /// point (and may settle it on the returned active set). `known`: points other starts reached
 /// (states of the same problem); an iterate within 0.05 of one of them (packed unknowns,
 /// infinity norm) with the violation (L1) below 0.5 ends the run with no solution ("reaches a
-/// known point"), as a second start in a first's basin adds nothing. Throws
+/// known point"), as a second start in a first's basin adds nothing; so do three iterations in
+/// a row with the violation below 0.2 and tau_n above the shortest known point's ("no shorter
+/// than a known point": a start that is not winning). Throws
 /// std::invalid_argument as
 /// solve_constrained, for another objective, max_iterations outside [1, 1000], or as many
 /// equalities as unknowns.
