@@ -500,7 +500,7 @@ Expected<NegativeSolution> solve_negative_limited(NegativeKind kind, double freq
     // by 0.85, from which the report's 7 Hz example reaches its shorter optimum), each point
     // then settled on the constraints its last subproblem held by the active-set loop, which
     // also checks the multipliers' signs; the shortest verified answer kept.
-    // The points SQP converged to: a later start that comes near one stops there (most second
+    // The verified answers so far: a later start that comes near one stops there (most second
     // starts of a negative ZV or ZVD end where the first did; over 150 random requests the
     // median limited ZV design took 17 % fewer instructions, ZVD 14 %, no answer changed), and
     // so does one that stays longer than the shortest (the EI's crawling second starts: the
@@ -510,12 +510,13 @@ Expected<NegativeSolution> solve_negative_limited(NegativeKind kind, double freq
       auto sq = solve_min_length_sqp(c, frequency_hz, zeta, scaled_start(from, k), kSqpIterations,
                                      reached);
       if (!sq) return;
-      reached.push_back(sq->state);
       LimitedRows rows{sq->active_limits, sq->active_sums};
       if (auto a = limited_active_from(p, c.limits, peak, frequency_hz, zeta, sq->state, rows))
-        if (auto out = verified(a->state, a->max_equation_error, "sqp"))
+        if (auto out = verified(a->state, a->max_equation_error, "sqp")) {
+          reached.push_back(a->state);
           if (!quick || out->sequence.duration_s() < quick->sequence.duration_s())
             quick = std::move(*out);
+        }
     };
     for (const double k : {1.0, 0.85}) sqp_from(1, k);
     // Neither settled (5 % of random requests): two more starts, scaled by 0.94 and 0.7, before
