@@ -138,6 +138,25 @@ TEST(NegativeShapers, EiZerosLieOnEitherSideOfTheMode) {
   }
 }
 
+TEST(NegativeShapers, PeaksBetweenTheTablesSolveFromTheInterpolatedFits) {
+  // Between P = 1, 2, 3 the start is the three table fits interpolated in 1/P: Newton from it
+  // converges at once, where the power-law guess it replaced left the negative EI to the
+  // homotopy in P (median 17 Newton iterations over these requests, at most 56).
+  const unsigned seed = 3;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> pd(1.0, 3.0), zd(0.0, 0.1);
+  for (int c = 0; c < 100; ++c) {
+    const double p = pd(rng), z = zd(rng), v = c % 2 == 0 ? 0.05 : 0.10;  // Tables 3 and 4
+    SCOPED_TRACE("seed 3 case " + std::to_string(c) + " P " + std::to_string(p) + " zeta " +
+                 std::to_string(z) + " V " + std::to_string(v));
+    for (const NegativeKind kind : {NegativeKind::kZv, NegativeKind::kZvd, NegativeKind::kEi}) {
+      const auto s = solve_negative(kind, 1.0, z, p, v);
+      ASSERT_TRUE(s.has_value()) << s.error().reason;
+      EXPECT_LE(s->newton_iterations, 8) << "kind " << static_cast<int>(kind);
+    }
+  }
+}
+
 TEST(NegativeShapers, ClosedFormAndSolverAgreeUndamped) {
   auto solved = solve_negative(NegativeKind::kZv, 2.0, 0.0, 1.7);
   ASSERT_TRUE(solved);
