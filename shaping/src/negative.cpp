@@ -398,11 +398,12 @@ Expected<NegativeSolution> solve_negative(NegativeKind kind, double frequency_hz
   };
   if (auto fit = negative_table_fit(kind, frequency_hz, zeta, peak, vtol)) {
     starts.push_back(with_zeros(fit->impulses()));
-  } else if (peak > 1.0 && peak < 3.0) {
+  } else if (peak > 1.0) {
     // Between the tabulated peaks: the three table fits' times interpolated (Lagrange) in 1/P,
-    // in which they are nearly linear, with this P's amplitudes. The power-law guess below
-    // missed the EI's basin at most such P and left it to the homotopy (random P in [1, 3],
-    // zeta in [0, 0.1]: median 85 us; from this start 200 of 200 converge at once).
+    // in which they are nearly linear, with this P's amplitudes; above P = 3 extrapolated the
+    // same way. The power-law guess below missed the EI's basin at most such P and left it to
+    // the homotopy (random P in [1, 3], zeta in [0, 0.1]: median 85 us; from this start 200 of
+    // 200 converge at once; P 3-10: Newton iterations median 13 -> 4, the same answers).
     const auto f1 = negative_table_fit(kind, frequency_hz, zeta, 1.0, vtol);
     const auto f2 = negative_table_fit(kind, frequency_hz, zeta, 2.0, vtol);
     const auto f3 = negative_table_fit(kind, frequency_hz, zeta, 3.0, vtol);

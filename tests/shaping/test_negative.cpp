@@ -1,5 +1,7 @@
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -155,6 +157,23 @@ TEST(NegativeShapers, PeaksBetweenTheTablesSolveFromTheInterpolatedFits) {
       EXPECT_LE(s->newton_iterations, 8) << "kind " << static_cast<int>(kind);
     }
   }
+  // Above P = 3 the same fits extrapolated in 1/P: most designs converge at once (the
+  // homotopy from P = 3 took a median of 11 Newton iterations); where the extrapolation
+  // misses (the EI at P 4.95, zeta 0.19) the homotopy still answers.
+  std::uniform_real_distribution<double> above(3.0, 5.0), za(0.0, 0.2);
+  std::vector<int> iterations;
+  for (int c = 0; c < 60; ++c) {
+    const double p = above(rng), z = za(rng);
+    SCOPED_TRACE("seed 3 above case " + std::to_string(c) + " P " + std::to_string(p) + " zeta " +
+                 std::to_string(z));
+    for (const NegativeKind kind : {NegativeKind::kZv, NegativeKind::kZvd, NegativeKind::kEi}) {
+      const auto s = solve_negative(kind, 1.0, z, p, 0.05);
+      ASSERT_TRUE(s.has_value()) << s.error().reason;
+      iterations.push_back(s->newton_iterations);
+    }
+  }
+  std::sort(iterations.begin(), iterations.end());
+  EXPECT_LE(iterations[iterations.size() / 2], 6);
 }
 
 TEST(NegativeShapers, ClosedFormAndSolverAgreeUndamped) {
