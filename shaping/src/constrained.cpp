@@ -534,7 +534,7 @@ struct ActiveRows {
     }
   }
 
-  // The Hessian (m x m) of mu^T g, analytic: the
+  // The Hessian (m x m) of mu^T g, the Lagrangian's (tau_n is linear), analytic: the
   // equalities' by evaluate_weighted_hessian; each level row g = (C^2 + S^2) / l^2 - 1 adds
   // (2 mu / l^2) (grad C grad C^T + grad S grad S^T + C H_C + S H_S) on the amplitude and
   // time columns; partial sums are linear.
@@ -565,12 +565,6 @@ struct ActiveRows {
   Eigen::VectorXd lv, lw, trial;
   RowMatrix lj;
   Eigen::MatrixXd hl;
-
-  // The Hessian of mu^T g at x (tau_n is linear: the Lagrangian's).
-  void lagrangian_hessian(const Eigen::VectorXd& x, const Eigen::VectorXd& mu,
-                          Eigen::MatrixXd& hs) {
-    hessian(x, mu, hs);
-  }
 
   // Backtracking on |g| along `step` from x (halving from 1 down to 1e-3): the first lambda
   // whose point has finite rows with |g| below `norm0`, or 0 when none does. The rows at
@@ -789,7 +783,7 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
   // rounding). Monotone in tau_n on the manifold: from a far start it descends instead of
   // trading the KKT residual's two parts against each other.
   Eigen::MatrixXd hs(m, m);
-  auto lagrangian_hessian = [&] { ar.lagrangian_hessian(x, mu, hs); };
+  auto lagrangian_hessian = [&] { ar.hessian(x, mu, hs); };
   // Minimum-norm Newton from xt onto the rows (gt, jt its rows on return): true when
   // |g| <= 1e-13 within 8 steps; false as soon as a step fails to halve |g| (Newton that close
   // to the manifold converges quadratically; a slower one means the trial point is too far
@@ -1108,7 +1102,7 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
     if (it == 0) {
       w.setZero();
     } else {
-      ar.lagrangian_hessian(x, curved_mu, w);
+      ar.hessian(x, curved_mu, w);
     }
     // The equalities eliminated: d = d_p + Z y, with d_p their minimum-norm step
     // (J_E d_p = -c_E) and Z an orthonormal basis of J_E's null space (QR of J_E^T = Q R).
