@@ -404,18 +404,25 @@ Expected<NegativeSolution> solve_negative(NegativeKind kind, double frequency_hz
     // same way. The power-law guess below missed the EI's basin at most such P and left it to
     // the homotopy (random P in [1, 3], zeta in [0, 0.1]: median 85 us; from this start 200 of
     // 200 converge at once; P 3-10: Newton iterations median 13 -> 4, the same answers).
-    const auto f1 = negative_table_fit(kind, frequency_hz, zeta, 1.0, vtol);
-    const auto f2 = negative_table_fit(kind, frequency_hz, zeta, 2.0, vtol);
-    const auto f3 = negative_table_fit(kind, frequency_hz, zeta, 3.0, vtol);
-    if (f1 && f2 && f3) {
-      const double u = 1.0 / peak;  // nodes 1, 1/2, 1/3
-      const double l1 = (u - 0.5) * (u - 1.0 / 3.0) / ((1.0 - 0.5) * (1.0 - 1.0 / 3.0));
-      const double l2 = (u - 1.0) * (u - 1.0 / 3.0) / ((0.5 - 1.0) * (0.5 - 1.0 / 3.0));
-      const double l3 = (u - 1.0) * (u - 0.5) / ((1.0 / 3.0 - 1.0) * (1.0 / 3.0 - 0.5));
+    std::vector<ImpulseSequence> fits;
+    for (const double node : {1.0, 2.0, 3.0})
+      if (auto f = negative_table_fit(kind, frequency_hz, zeta, node, vtol))
+        fits.push_back(std::move(*f));
+    if (fits.size() == 3) {
+      // Lagrange weights in u = 1/P of the nodes u_j = 1/(j + 1).
+      const double u = 1.0 / peak;
+      double weight[3];
+      for (int j = 0; j < 3; ++j) {
+        weight[j] = 1.0;
+        for (int k = 0; k < 3; ++k)
+          if (k != j) weight[j] *= (u - 1.0 / (k + 1)) / (1.0 / (j + 1) - 1.0 / (k + 1));
+      }
       std::vector<Impulse> imps;
-      for (std::size_t i = 0; i < f1->size(); ++i)
-        imps.push_back({l1 * (*f1)[i].time_s + l2 * (*f2)[i].time_s + l3 * (*f3)[i].time_s,
-                        p.fixed_amplitudes[i]});
+      for (std::size_t i = 0; i < fits[0].size(); ++i) {
+        double t = 0.0;
+        for (int j = 0; j < 3; ++j) t += weight[j] * fits[static_cast<std::size_t>(j)][i].time_s;
+        imps.push_back({t, p.fixed_amplitudes[i]});
+      }
       starts.push_back(with_zeros(imps));
     }
   }
@@ -527,9 +534,9 @@ Expected<NegativeSolution> solve_negative_limited(NegativeKind kind, double freq
     // so does one that stays longer than the shortest (the EI's crawling second starts: the
     // bench grid's median design 18 % fewer).
     std::vector<SquareState> reached;
-    auto sqp_from = [&](std::size_t from, double k) {
-      auto sq = solve_min_length_sqp(c, frequency_hz, zeta, scaled_start(from, k), kSqpIterations,
-                                     reached);
+    auto sqp_from = [&](double k) {
+      auto sq =
+          solve_min_length_sqp(c, frequency_hz, zeta, scaled_start(1, k), kSqpIterations, reached);
       if (!sq) return;
       LimitedRows rows{sq->active_limits, sq->active_sums};
       if (auto a = limited_active_from(p, c.limits, peak, frequency_hz, zeta, sq->state, rows))
@@ -539,13 +546,13 @@ Expected<NegativeSolution> solve_negative_limited(NegativeKind kind, double freq
             quick = std::move(*out);
         }
     };
-    for (const double k : {1.0, 0.85}) sqp_from(1, k);
+    for (const double k : {1.0, 0.85}) sqp_from(k);
     // Neither settled (5 % of random requests): two more starts, scaled by 0.94 and 0.7, before
     // the subset search (over 1200 random requests they answer 33 of the 81 such, and the worst
     // answer against SLSQP's falls from +35 % to +4.8 %; SLSQP's from-the-third-impulse starts
     // added nothing).
     if (!quick)
-      for (const double k : {0.94, 0.7}) sqp_from(1, k);
+      for (const double k : {0.94, 0.7}) sqp_from(k);
     // Still none: the active-set loop from the unlimited shaper's rows.
     if (!quick)
       if (auto a = limited_active(p, c.limits, peak, frequency_hz, zeta, scaled_start(1, 1.0)))

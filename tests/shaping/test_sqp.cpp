@@ -79,24 +79,26 @@ TEST(Sqp, StopsNearAKnownPoint) {
   const qs::ConstrainedProblem c = negative_problem(3, 0, 1.0);
   const auto first = qs::solve_min_length_sqp(c, 1.0, 0.0, perturbed(zv, 1.15, 0.8));
   ASSERT_TRUE(first.has_value()) << first.error().reason;
-  const auto again =
-      qs::solve_min_length_sqp(c, 1.0, 0.0, perturbed(zv, 1.1, 0.85), 40, {first->state});
+  // The second start, with one known point, and a copy of the first answer with its times scaled.
+  auto second = [&](const qs::SquareState& known) {
+    return qs::solve_min_length_sqp(c, 1.0, 0.0, perturbed(zv, 1.1, 0.85), 40, {known});
+  };
+  auto scaled = [&](double k) {
+    qs::SquareState s = first->state;
+    for (qs::Impulse& i : s.impulses) i.time_s *= k;
+    return s;
+  };
+  const auto again = second(first->state);
   ASSERT_FALSE(again.has_value());
   EXPECT_NE(again.error().reason.find("reaches a known point"), std::string::npos)
       << again.error().reason;
   // A known point far away and shorter than anything here: the run is not winning.
-  qs::SquareState shorter = first->state;
-  for (qs::Impulse& i : shorter.impulses) i.time_s *= 0.5;
-  const auto losing =
-      qs::solve_min_length_sqp(c, 1.0, 0.0, perturbed(zv, 1.1, 0.85), 40, {shorter});
+  const auto losing = second(scaled(0.5));
   ASSERT_FALSE(losing.has_value());
   EXPECT_NE(losing.error().reason.find("no shorter than a known point"), std::string::npos)
       << losing.error().reason;
   // Far away and longer: nothing changes.
-  qs::SquareState elsewhere = first->state;
-  for (qs::Impulse& i : elsewhere.impulses) i.time_s *= 1.5;
-  const auto alone =
-      qs::solve_min_length_sqp(c, 1.0, 0.0, perturbed(zv, 1.1, 0.85), 40, {elsewhere});
+  const auto alone = second(scaled(1.5));
   ASSERT_TRUE(alone.has_value()) << alone.error().reason;
   for (std::size_t i = 0; i < 3; ++i)
     EXPECT_NEAR(alone->state.impulses[i].time_s, first->state.impulses[i].time_s, 1e-9);
