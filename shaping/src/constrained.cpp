@@ -1054,9 +1054,13 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
     const std::vector<double> z = pack_state(eqp, k, frequency_hz);
     known_x.emplace_back(Eigen::Map<const Eigen::VectorXd>(z.data(), m));
   }
-  // Near a known point: within its quadratic basin, where the iteration would end at it (over
-  // 1200 random limited requests no answer changed at 0.1 / 1 either).
-  constexpr double kKnownDistance = 0.05, kKnownViolation = 0.5;
+  // Near a known point (within 0.3 in the packed unknowns, at any violation): in its basin, where
+  // the iteration would end; checked before each iteration, so a start that begins that near is
+  // not run at all. Over 2700 random limited requests (seeds 1 to 9) one answer changed, by
+  // 0.003 % (a neighbouring optimum); at 0.4 four did (up to 1.6 %). The earlier 0.05, held only
+  // below an L1 violation of 0.5, changed none but let most second starts run 4 to 8 iterations:
+  // the bench grid's median limited negative EI design takes half the instructions at 0.3.
+  constexpr double kKnownDistance = 0.3;
   // Near the constraints (L1 violation below 0.2) and longer than the shortest known point for
   // three iterations in a row: a start that is not winning (the limited negative EI's second
   // starts crawl like this for up to 18 iterations before they stall; over 1200 random
@@ -1109,6 +1113,9 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
   int crawling = 0;
   std::vector<double> violations;  // violation_sum at each iterate
   for (int it = 0; it < max_iterations; ++it) {
+    for (const Eigen::VectorXd& k : known_x)
+      if ((x - k).lpNorm<Eigen::Infinity>() < kKnownDistance)
+        return no_solution("reaches a known point");
     ++out.iterations;
     // The Lagrangian's Hessian W at x (none before the first multipliers).
     if (it == 0) {
@@ -1209,10 +1216,6 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
     rest.noalias() += at.jineq.transpose() * lambda;
     nu.noalias() = -r_e.triangularView<Eigen::Upper>().solve(y_basis.transpose() * rest);
     const double viol = violation_sum(at);
-    if (viol < kKnownViolation)
-      for (const Eigen::VectorXd& k : known_x)
-        if ((x - k).lpNorm<Eigen::Infinity>() < kKnownDistance)
-          return no_solution("reaches a known point");
     no_shorter = viol < kNoShorterViolation && x(last) > shortest_known ? no_shorter + 1 : 0;
     if (no_shorter >= kNoShorterIterations) return no_solution("no shorter than a known point");
     const double step_size = d.lpNorm<Eigen::Infinity>();

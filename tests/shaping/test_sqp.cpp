@@ -3,6 +3,7 @@
 // against SLSQP from the same start over seeded limited negative requests, and its refusals.
 
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 
@@ -92,6 +93,16 @@ TEST(Sqp, StopsNearAKnownPoint) {
   ASSERT_FALSE(again.has_value());
   EXPECT_NE(again.error().reason.find("reaches a known point"), std::string::npos)
       << again.error().reason;
+  // A start within 0.3 of the known point (packed: w_m t, w_m = 2 pi rad/s here) is its basin's:
+  // not run. The known point itself, started from, is no answer either.
+  qs::SquareState near = first->state;
+  near.impulses[1].time_s += 0.25 / (2 * std::numbers::pi);
+  const auto at_start = qs::solve_min_length_sqp(c, 1.0, 0.0, near, 40, {first->state});
+  ASSERT_FALSE(at_start.has_value());
+  EXPECT_NE(at_start.error().reason.find("reaches a known point"), std::string::npos)
+      << at_start.error().reason;
+  const auto none = qs::solve_min_length_sqp(c, 1.0, 0.0, first->state, 40, {first->state});
+  EXPECT_FALSE(none.has_value());
   // A known point far away and shorter than anything here: the run is not winning.
   const auto losing = second(scaled(0.5));
   ASSERT_FALSE(losing.has_value());

@@ -199,9 +199,9 @@ struct SqpSolution {
 /// in a row are cut to 1/16 or less, the violation (above 1e-6) falls by under 10 % in four
 /// iterations, or `max_iterations` pass. A local method, like SLSQP: the caller verifies the
 /// point (and may settle it on the returned active set). `known`: points other starts reached
-/// (states of the same problem); an iterate within 0.05 of one of them (packed unknowns,
-/// infinity norm) with the violation (L1) below 0.5 ends the run with no solution ("reaches a
-/// known point"), as a second start in a first's basin adds nothing; so do three iterations in
+/// (states of the same problem); an iterate (the start included) within 0.3 of one of them
+/// (packed unknowns, infinity norm) ends the run with no solution ("reaches a known point"), as
+/// a second start in a first's basin adds nothing; so do three iterations in
 /// a row with the violation below 0.2 and tau_n above the shortest known point's ("no shorter
 /// than a known point": a start that is not winning). Throws
 /// std::invalid_argument as
