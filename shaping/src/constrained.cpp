@@ -1304,6 +1304,18 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
     // poor there): given up after three in a row.
     crawling = taken <= 1.0 / 16 ? crawling + 1 : 0;
     if (crawling >= 3) return no_solution("SQP crawls (three steps in a row cut to 1/16 or less)");
+    // A full step below 1e-6 onto a point that meets the constraints to 1e-10 converged: the
+    // next iteration would only confirm it (its step, quadratically smaller, is what the test
+    // above waits for), at the cost of another Hessian, basis and subproblem (the bench grid's
+    // median limited negative EI design 7 % fewer instructions; 2700 random requests' lengths
+    // unchanged; the caller's settle on the active set polishes the point further).
+    if (taken == 1.0 && held_to == 1.0 && step_size <= 1e-6 && violation(at) <= 1e-10) {
+      record_active();
+      out.state = unpack_state(eqp, ev.full(x.data()), frequency_hz);
+      out.objective = x(last);
+      out.max_violation = std::max(0.0, violation(at));
+      return out;
+    }
     curved_mu.head(ke) = nu;
     for (Eigen::Index j = 0; j < kl; ++j) curved_mu(ke + j) = lambda(j);
     record_active();

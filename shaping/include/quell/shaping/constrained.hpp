@@ -195,15 +195,16 @@ struct SqpSolution {
 /// of the full step; the subproblem's multipliers give the next Hessian. Converges
 /// quadratically near a regular minimum (typically 5 to 12 iterations from a negative
 /// shaper's unlimited solution). Converged when the step is below 1e-9 and the violation below
-/// 1e-10. No solution when a subproblem stays inconsistent, the line search fails, three steps
-/// in a row are cut to 1/16 or less, the violation (above 1e-6) falls by under 10 % in four
-/// iterations, or `max_iterations` pass. A local method, like SLSQP: the caller verifies the
-/// point (and may settle it on the returned active set). `known`: points other starts reached
-/// (states of the same problem); an iterate (the start included) within 0.3 of one of them
-/// (packed unknowns, infinity norm) ends the run with no solution ("reaches a known point"), as
-/// a second start in a first's basin adds nothing; so do three iterations in
-/// a row with the violation below 0.2 and tau_n above the shortest known point's ("no shorter
-/// than a known point": a start that is not winning). Throws
+/// 1e-10, or after a full step below 1e-6 onto a point with the violation below 1e-10 (the next
+/// step, quadratically smaller, would only confirm it). No solution when a subproblem stays
+/// inconsistent, the line search fails, three steps in a row are cut to 1/16 or less, the violation
+/// (above 1e-6) falls by under 10 % in four iterations, or `max_iterations` pass. A local method,
+/// like SLSQP: the caller verifies the point (and may settle it on the returned active set).
+/// `known`: points other starts reached (states of the same problem); an iterate (the start
+/// included) within 0.3 of one of them (packed unknowns, infinity norm) ends the run with no
+/// solution ("reaches a known point"), as a second start in a first's basin adds nothing; so do
+/// three iterations in a row with the violation below 0.2 and tau_n above the shortest known
+/// point's ("no shorter than a known point": a start that is not winning). Throws
 /// std::invalid_argument as
 /// solve_constrained, for another objective, max_iterations outside [1, 1000], or as many
 /// equalities as unknowns.
