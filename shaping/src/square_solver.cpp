@@ -382,19 +382,35 @@ void weighted_hessian(const Unknowns& z, const Layout& L, double zeta, const dou
   // dF_1 and returns F_0, F_1. Impulse i's local variables map to the unknowns as
   // A_i -> its amplitude column (free amplitudes), r -> ratio_col, and lambda_i by
   // coefficients on at most two time columns: beta on tau_i (i > 0) and -zeta on tau_n (i <
-  // n - 1; tau_n's own term is beta - zeta).
+  // n - 1; tau_n's own term is beta - zeta). Without `second`, F_0 and F_1 alone, each
+  // impulse's lambda_i and exp(lambda_i r) kept for the pass with `second` that follows at the
+  // same ratio (the hump's), which takes them instead of the exponentials.
+  work.lam.resize(n);
+  work.ex.resize(n);
+  Cx* const lam_kept = work.lam.data();
+  Cx* const e_kept = work.ex.data();
+  bool kept = false;  // lam_kept, e_kept hold the last first pass's
   auto feature = [&](double r, Eigen::Index ratio_col, double mode_zeta, Cx c0, Cx c1, Cx& f0,
                      Cx& f1, bool second) {
     const double q = std::sqrt(1.0 - mode_zeta * mode_zeta);
     const Cx beta(mode_zeta, q);
+    const bool reuse = second && kept;
+    kept = !second;
     d0.setZero();
     d1.setZero();
     f0 = f1 = 0.0;
     double h_rr = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
       const double a = L.amp(z, i), tau = L.tau(z, i);
-      const Cx lam(-mode_zeta * (tau_n - tau), q * tau);
-      const Cx e = std::exp(lam * r);
+      const Cx lam = reuse ? lam_kept[i] : Cx(-mode_zeta * (tau_n - tau), q * tau);
+      const Cx e = reuse ? e_kept[i] : std::exp(lam * r);
+      if (!second) {
+        lam_kept[i] = lam;
+        e_kept[i] = e;
+        f0 += a * e;
+        f1 += a * lam * e;
+        continue;
+      }
       Eigen::Index col[2] = {-1, -1};
       Cx kc[2];
       int nc = 0;
@@ -423,7 +439,6 @@ void weighted_hessian(const Unknowns& z, const Layout& L, double zeta, const dou
         d0(ratio_col) += a * lam * e;
         d1(ratio_col) += a * lam * lam * e;
       }
-      if (!second) continue;
       const Cx ce = c0 * e, c1e = c1 * e;
       const Cx al = r * ce + (1.0 + r * lam) * c1e;
       const Cx ll = a * (r * r * ce + (2.0 * r + r * r * lam) * c1e);
