@@ -1107,7 +1107,7 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
   std::vector<Eigen::Index> rows;
   RowMatrix held, j_rows_i;
   Eigen::MatrixXd wz, hz, az, h_r, ci;
-  Eigen::VectorXd held_c, d_p1, d_p, di, g_r, d, lambda, rest, nu;
+  Eigen::VectorXd held_c, d_p1, d_p, di, g_r, d, lambda, rest, nu, wd, xt;
   Eigen::LLT<Eigen::MatrixXd> llt(m - ke);
   double radius = kMaxStep;
   int crawling = 0;
@@ -1131,7 +1131,8 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
       return no_solution("the equalities' Jacobian is rank deficient at the point");
     y_basis = q_e.leftCols(ke);
     z = q_e.rightCols(m - ke);
-    d_p1.noalias() = y_basis * r_e.transpose().triangularView<Eigen::Lower>().solve(-at.eq);
+    d_p1.noalias() =
+        y_basis.lazyProduct(r_e.transpose().triangularView<Eigen::Lower>().solve(-at.eq));
     // The reduced model, convex: Z^T W Z plus sigma times the squares of the inequalities the
     // last subproblem held (which leaves the curvature on their common null space, the one an
     // optimum's convergence rests on, untouched), sigma raised tenfold from 0 until it is
@@ -1186,8 +1187,11 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
     std::string inconsistent;
     for (int relax = 0; relax < 6; ++relax) {
       d_p = theta * d_p1;
-      g_r.noalias() = z.transpose() * (w * d_p + grad_f);
-      g_r.noalias() += sigma * az.transpose() * (held * d_p + held_c);
+      // Matrix-vector products of these sizes (11 unknowns) lazily, without the blocked kernels.
+      wd = grad_f;
+      wd.noalias() += w.lazyProduct(d_p);
+      g_r.noalias() = z.transpose().lazyProduct(wd);
+      if (sigma != 0.0) g_r.noalias() += sigma * az.transpose() * (held * d_p + held_c);
       for (std::size_t r = 0; r < rows.size(); ++r) {
         const double c = at.ineq(rows[r]);
         di(static_cast<Eigen::Index>(r)) =
@@ -1203,7 +1207,7 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
     }
     if (!qp) return no_solution("the quadratic subproblem: " + inconsistent);
     d = d_p;
-    d.noalias() += z * qp->x;
+    d.noalias() += z.lazyProduct(qp->x);
     // Multipliers in all_constraints' order (the rows dropped have none), and the equalities'
     // from stationarity of the full model, J_E^T nu = -(W d + grad f + sigma A^T (A d + c_A)
     // + J_I^T lambda), J_E^T = Q_1 R.
@@ -1211,10 +1215,11 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
     for (std::size_t r = 0; r < rows.size(); ++r)
       lambda(rows[r]) = qp->ineq_multipliers(static_cast<Eigen::Index>(r));
     rest = grad_f;
-    rest.noalias() += w * d;
-    rest.noalias() += sigma * held.transpose() * (held * d + held_c);
-    rest.noalias() += at.jineq.transpose() * lambda;
-    nu.noalias() = -r_e.triangularView<Eigen::Upper>().solve(y_basis.transpose() * rest);
+    rest.noalias() += w.lazyProduct(d);
+    if (sigma != 0.0) rest.noalias() += sigma * held.transpose() * (held * d + held_c);
+    for (const Eigen::Index r : rows)  // lambda is zero off the finite rows
+      if (lambda(r) != 0.0) rest += lambda(r) * at.jineq.row(r).transpose();
+    nu.noalias() = -r_e.triangularView<Eigen::Upper>().solve(y_basis.transpose().lazyProduct(rest));
     const double viol = violation_sum(at);
     no_shorter = viol < kNoShorterViolation && x(last) > shortest_known ? no_shorter + 1 : 0;
     if (no_shorter >= kNoShorterIterations) return no_solution("no shorter than a known point");
@@ -1258,7 +1263,7 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
     bool accepted = false;
     double taken = 0.0;
     for (double alpha = 1.0; alpha > 1e-6 && !accepted; alpha *= 0.5) {
-      Eigen::VectorXd xt = x + alpha * d;
+      xt = x + alpha * d;
       all_constraints(ev, xt, bounds, trial);
       ++out.evaluations;
       auto merit = [&](const Eigen::VectorXd& xv, const AllConstraints& a) {

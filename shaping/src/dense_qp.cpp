@@ -87,7 +87,7 @@ Expected<DenseQpSolution> solve_dense_qp(const Eigen::MatrixXd& g, const Eigen::
 
   DenseQpSolution out;
   Eigen::VectorXd& x = work.x;
-  x.noalias() = -g_inv * a;
+  x.noalias() = -g_inv.lazyProduct(a);
   // The active constraints (columns of nn) and their multipliers u (G x + a = sum u_i n_i):
   // independent normals, so at most m of them but for rounding on nearly dependent ones.
   const Eigen::Index most = ke + ki;
@@ -166,7 +166,7 @@ Expected<DenseQpSolution> solve_dense_qp(const Eigen::MatrixXd& g, const Eigen::
     // The most violated inequality.
     Eigen::Index p = -1;
     double worst = -tol * (1.0 + x.lpNorm<Eigen::Infinity>());
-    slack.noalias() = nn.transpose() * x;  // every row's n^T x at once
+    slack.noalias() = nn.transpose().lazyProduct(x);  // every row's n^T x at once
     for (Eigen::Index i = ke; i < ke + ki; ++i) {
       if (std::find(act.begin(), act.end(), i) != act.end()) continue;
       const double s = slack(i) - b(i);
