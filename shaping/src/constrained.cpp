@@ -1056,10 +1056,11 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
   }
   // Near a known point (within 0.3 in the packed unknowns, at any violation): in its basin, where
   // the iteration would end; checked before each iteration, so a start that begins that near is
-  // not run at all. Over 2700 random limited requests (seeds 1 to 9) one answer changed, by
-  // 0.003 % (a neighbouring optimum); at 0.4 four did (up to 1.6 %). The earlier 0.05, held only
-  // below an L1 violation of 0.5, changed none but let most second starts run 4 to 8 iterations:
-  // the bench grid's median limited negative EI design takes half the instructions at 0.3.
+  // not run at all. Over 4200 random limited requests (seeds 1 to 14) one answer changed, by
+  // 0.003 % (a neighbouring optimum); at 0.4 three of 2700 did (up to 1.6 %). The earlier 0.05,
+  // held only below an L1 violation of 0.5, changed none but let most second starts run 4 to 8
+  // iterations: the bench grid's median limited negative EI design takes half the instructions at
+  // 0.3.
   constexpr double kKnownDistance = 0.3;
   // Near the constraints (L1 violation below 0.2) and longer than the shortest known point for
   // three iterations in a row: a start that is not winning (the limited negative EI's second
