@@ -1246,13 +1246,15 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
         }
       }
     };
-    if (step_size <= 1e-9 && violation(at) <= 1e-10) {
+    // The run's answer at x (converged).
+    auto converged = [&] {
       record_active();
       out.state = unpack_state(eqp, ev.full(x.data()), frequency_hz);
       out.objective = x(last);
       out.max_violation = std::max(0.0, violation(at));
       return out;
-    }
+    };
+    if (step_size <= 1e-9 && violation(at) <= 1e-10) return converged();
     rho = std::max(
         rho, 1.5 * std::max(nu.lpNorm<Eigen::Infinity>(), lambda.lpNorm<Eigen::Infinity>()) + 1e-3);
     // The step held to `radius` (kMaxStep, halved to what the last line search took when it
@@ -1315,13 +1317,8 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
     // above waits for), at the cost of another Hessian, basis and subproblem (the bench grid's
     // median limited negative EI design 7 % fewer instructions; 2700 random requests' lengths
     // unchanged; the caller's settle on the active set polishes the point further).
-    if (taken == 1.0 && held_to == 1.0 && step_size <= 1e-6 && violation(at) <= 1e-10) {
-      record_active();
-      out.state = unpack_state(eqp, ev.full(x.data()), frequency_hz);
-      out.objective = x(last);
-      out.max_violation = std::max(0.0, violation(at));
-      return out;
-    }
+    if (taken == 1.0 && held_to == 1.0 && step_size <= 1e-6 && violation(at) <= 1e-10)
+      return converged();
     curved_mu.head(ke) = nu;
     for (Eigen::Index j = 0; j < kl; ++j) curved_mu(ke + j) = lambda(j);
     record_active();
