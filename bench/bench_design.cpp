@@ -305,34 +305,6 @@ void negative_limited_grid(benchmark::State& s, quell::shaping::NegativeKind kin
   run_grid(s, negative_limited_cases(kind, limited, solver, &fast));
   if (limited) set_fast_share(s, fast, 6);
 }
-constexpr auto kNegZv = quell::shaping::NegativeKind::kZv;
-constexpr auto kNegZvd = quell::shaping::NegativeKind::kZvd;
-constexpr auto kNegEi = quell::shaping::NegativeKind::kEi;
-void BM_Design_NegEi_Limited(benchmark::State& s) {
-  negative_limited_grid(s, kNegEi, true, quell::shaping::BandSolver::kFast);
-}
-void BM_Design_NegEi_Limited_Slsqp(benchmark::State& s) {
-  negative_limited_grid(s, kNegEi, true, quell::shaping::BandSolver::kSlsqp);
-}
-void BM_Design_NegEi_Limited_Thorough(benchmark::State& s) {
-  negative_limited_grid(s, kNegEi, true, quell::shaping::BandSolver::kThorough);
-}
-void BM_Design_NegEi_Unlimited(benchmark::State& s) {
-  negative_limited_grid(s, kNegEi, false, quell::shaping::BandSolver::kFast);
-}
-// The same limits on the negative ZV and ZVD (3 and 5 impulses, no free zeros).
-void BM_Design_NegZv_Limited(benchmark::State& s) {
-  negative_limited_grid(s, kNegZv, true, quell::shaping::BandSolver::kFast);
-}
-void BM_Design_NegZv_Limited_Slsqp(benchmark::State& s) {
-  negative_limited_grid(s, kNegZv, true, quell::shaping::BandSolver::kSlsqp);
-}
-void BM_Design_NegZvd_Limited(benchmark::State& s) {
-  negative_limited_grid(s, kNegZvd, true, quell::shaping::BandSolver::kFast);
-}
-void BM_Design_NegZvd_Limited_Slsqp(benchmark::State& s) {
-  negative_limited_grid(s, kNegZvd, true, quell::shaping::BandSolver::kSlsqp);
-}
 void BM_Design_NegEi_Limited_SqpOneStart(benchmark::State& s) {
   run_grid(s, one_start_cases(true));
 }
@@ -392,14 +364,39 @@ BENCHMARK(BM_Design_Fs_OffGrid)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_Design_Ls)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Ls_Qp)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Ls_Slsqp)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Design_NegEi_Limited)->Unit(benchmark::kMillisecond)->Iterations(3);
-BENCHMARK(BM_Design_NegEi_Limited_Slsqp)->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK(BM_Design_NegEi_Limited_Thorough)->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK(BM_Design_NegEi_Unlimited)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Design_NegZv_Limited)->Unit(benchmark::kMillisecond)->Iterations(3);
-BENCHMARK(BM_Design_NegZv_Limited_Slsqp)->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK(BM_Design_NegZvd_Limited)->Unit(benchmark::kMillisecond)->Iterations(3);
-BENCHMARK(BM_Design_NegZvd_Limited_Slsqp)->Unit(benchmark::kMillisecond)->Iterations(1);
+// The negative grids (negative_limited_grid), one registration each: the EI limited under the
+// fast path, SLSQP alone and both (thorough), and unlimited; the same limits on the negative
+// ZV and ZVD (3 and 5 impulses, no free zeros) under the fast path and SLSQP alone. Names as
+// the ratios below use them (iterations > 0 adds "/iterations:N").
+const bool negative_grids = [] {
+  using quell::shaping::BandSolver;
+  using quell::shaping::NegativeKind;
+  struct Grid {
+    const char* name;
+    NegativeKind kind;
+    bool limited;
+    BandSolver solver;
+    int iterations;  // 0: Google Benchmark's own count
+  };
+  const Grid grids[] = {
+      {"BM_Design_NegEi_Limited", NegativeKind::kEi, true, BandSolver::kFast, 3},
+      {"BM_Design_NegEi_Limited_Slsqp", NegativeKind::kEi, true, BandSolver::kSlsqp, 1},
+      {"BM_Design_NegEi_Limited_Thorough", NegativeKind::kEi, true, BandSolver::kThorough, 1},
+      {"BM_Design_NegEi_Unlimited", NegativeKind::kEi, false, BandSolver::kFast, 0},
+      {"BM_Design_NegZv_Limited", NegativeKind::kZv, true, BandSolver::kFast, 3},
+      {"BM_Design_NegZv_Limited_Slsqp", NegativeKind::kZv, true, BandSolver::kSlsqp, 1},
+      {"BM_Design_NegZvd_Limited", NegativeKind::kZvd, true, BandSolver::kFast, 3},
+      {"BM_Design_NegZvd_Limited_Slsqp", NegativeKind::kZvd, true, BandSolver::kSlsqp, 1},
+  };
+  for (const Grid& g : grids) {
+    auto* b = benchmark::RegisterBenchmark(g.name, [g](benchmark::State& s) {
+      negative_limited_grid(s, g.kind, g.limited, g.solver);
+    });
+    b->Unit(benchmark::kMillisecond);
+    if (g.iterations > 0) b->Iterations(g.iterations);
+  }
+  return true;
+}();
 BENCHMARK(BM_Design_NegEi_Limited_SqpOneStart)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Design_NegEi_Limited_SlsqpOneStart)->Unit(benchmark::kMillisecond);
 
