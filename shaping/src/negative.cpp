@@ -528,11 +528,11 @@ Expected<NegativeSolution> solve_negative_limited(NegativeKind kind, double freq
     // by 0.85, from which the report's 7 Hz example reaches its shorter optimum), each point
     // then settled on the constraints its last subproblem held by the active-set loop, which
     // also checks the multipliers' signs; the shortest verified answer kept.
-    // The verified answers so far: a later start that comes near one stops there (most second
-    // starts of a negative ZV or ZVD end where the first did; over 150 random requests the
-    // median limited ZV design took 17 % fewer instructions, ZVD 14 %, no answer changed), and
-    // so does one that stays longer than the shortest (the EI's crawling second starts: the
-    // bench grid's median design 18 % fewer).
+    // The verified answers so far: a later start that begins or comes within 0.3 of one stops
+    // there (most 0.85 starts begin that near the first answer and are not run at all: the bench
+    // grid's median limited negative EI design takes half the instructions; the 7 Hz example's
+    // begins 1.1 away), and so does one that stays longer than the shortest near the
+    // constraints (the EI's crawling second starts).
     std::vector<SquareState> reached;
     auto sqp_from = [&](double k) {
       auto sq =
