@@ -567,8 +567,10 @@ struct ActiveRows {
       const auto rc = static_cast<Eigen::Index>(1 + 2 * j), rs = rc + 1;
       lw(rc) = s * lv(rc);
       lw(rs) = s * lv(rs);
-      h.topLeftCorner(c, c) +=
-          s * (lj.row(rc).transpose() * lj.row(rc) + lj.row(rs).transpose() * lj.row(rs));
+      // The outer products in place (as an expression they went through two temporaries).
+      for (Eigen::Index b = 0; b < c; ++b)
+        for (Eigen::Index a = 0; a < c; ++a)
+          h(a, b) += s * (lj(rc, a) * lj(rc, b) + lj(rs, a) * lj(rs, b));
     }
     hl.resize(c, c);
     evaluate_weighted_hessian(level_vectors, zeta, x.data(), lw.data(), hl.data());

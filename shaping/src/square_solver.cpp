@@ -29,6 +29,13 @@ Scratch& scratch() {
   return s;
 }
 
+// exp(x) for a complex x of finite parts, as exp(Re x) (cos Im x + i sin Im x): glibc's cexp
+// computes the same products, but through its special-value checks (1 % of a limited negative
+// EI design).
+std::complex<double> unit_exp(std::complex<double> x) {
+  return std::polar(std::exp(x.real()), x.imag());
+}
+
 struct Layout {
   const SquareProblem* p = nullptr;
   std::size_t n = 0;
@@ -403,7 +410,7 @@ void weighted_hessian(const Unknowns& z, const Layout& L, double zeta, const dou
     for (std::size_t i = 0; i < n; ++i) {
       const double a = L.amp(z, i), tau = L.tau(z, i);
       const Cx lam = reuse ? lam_kept[i] : Cx(-mode_zeta * (tau_n - tau), q * tau);
-      const Cx e = reuse ? e_kept[i] : std::exp(lam * r);
+      const Cx e = reuse ? e_kept[i] : unit_exp(lam * r);
       if (!second) {
         lam_kept[i] = lam;
         e_kept[i] = e;
@@ -478,7 +485,7 @@ void weighted_hessian(const Unknowns& z, const Layout& L, double zeta, const dou
         const double a = L.amp(z, i), tau = L.tau(z, i);
         const Eigen::Index ac = L.free_amps ? static_cast<Eigen::Index>(i) : -1;
         const Cx lam(-mode_zeta * (tau_n - tau), q * tau);
-        const Cx e = std::exp(lam * r);
+        const Cx e = unit_exp(lam * r);
         if (i + 1 == n) {  // rho = 1: g = E, E' = r i q E by tau_n
           const Cx e1 = r * Cx(0.0, q) * e;
           if (ac >= 0) sym(ac, last_col, (c * e1).real());
