@@ -595,47 +595,69 @@ struct ActiveRows {
   }
 };
 
-// J^T (J: k x m, k <= m) factored as Q [R; 0] by Householder reflections, into `q` (m x m,
-// orthogonal: its first k columns span J's rows, the rest J's null space) and `r` (k x k, upper
-// triangular; J^T = Q_1 R). The reflections are Eigen's (each maps its column onto
-// -sign(x_0) |x| e_1), in plain loops: at these sizes (m about 11) Eigen's blocked
+// J^T (J: k x m, k <= m) factored as Q [R; 0] by Householder reflections, Q = H_0 ... H_{k-1}
+// (m x m, orthogonal: its first k columns Q_1 span J's rows, the rest Z J's null space) and R
+// (k x k, upper triangular; J^T = Q_1 R). The reflections are Eigen's (each maps its column
+// onto -sign(x_0) |x| e_1), in plain loops: at these sizes (m about 11) Eigen's blocked
 // HouseholderQR and the forming of householderQ() cost several times as much, and they ran
-// at every step of the SQP and active-set solvers.
-void orthogonal_factor(const RowMatrix& j, Eigen::MatrixXd& q, Eigen::MatrixXd& r) {
-  const Eigen::Index k = j.rows(), m = j.cols();
-  thread_local Eigen::MatrixXd a, v;
-  thread_local Eigen::VectorXd scale;
-  a = j.transpose();
-  v.setZero(m, k);
-  scale.resize(k);
+// at every step of the SQP and active-set solvers. Only Z is formed; Q_1 is applied through
+// the reflections (forming it was half of the factorisation's cost, and the SQP needs only
+// Q_1 w and Q_1^T y).
+struct OrthogonalFactor {
+  Eigen::MatrixXd a, v, r, z;  // a: the reflected J^T; v: the reflection vectors
+  Eigen::VectorXd scale;
+  Eigen::Index k = 0, m = 0;
+
   // H = I - s u u^T applied to the column y (both from row c on, len entries).
-  auto reflect = [](const double* u, double s, double* y, Eigen::Index len) {
+  static void reflect(const double* u, double s, double* y, Eigen::Index len) {
     double dot = 0.0;
     for (Eigen::Index i = 0; i < len; ++i) dot += u[i] * y[i];
     const double f = s * dot;
     for (Eigen::Index i = 0; i < len; ++i) y[i] -= f * u[i];
-  };
-  for (Eigen::Index c = 0; c < k; ++c) {
-    const Eigen::Index len = m - c;
-    const double* x = &a(c, c);
-    double* u = &v(c, c);
-    double norm2 = 0.0;
-    for (Eigen::Index i = 0; i < len; ++i) {
-      u[i] = x[i];
-      norm2 += x[i] * x[i];
-    }
-    const double norm = std::sqrt(norm2);
-    u[0] -= x[0] >= 0.0 ? -norm : norm;
-    double uu = 0.0;
-    for (Eigen::Index i = 0; i < len; ++i) uu += u[i] * u[i];
-    scale(c) = uu > 0.0 ? 2.0 / uu : 0.0;  // no reflection for a zero column
-    for (Eigen::Index col = c; col < k; ++col) reflect(u, scale(c), &a(c, col), len);
   }
-  r = a.topRows(k).triangularView<Eigen::Upper>();
-  q.setIdentity(m, m);
-  for (Eigen::Index c = k - 1; c >= 0; --c)  // columns before c are still e_col from row c on
-    for (Eigen::Index col = c; col < m; ++col) reflect(&v(c, c), scale(c), &q(c, col), m - c);
-}
+
+  void factor(const RowMatrix& j) {
+    k = j.rows();
+    m = j.cols();
+    a = j.transpose();
+    v.setZero(m, k);
+    scale.resize(k);
+    for (Eigen::Index c = 0; c < k; ++c) {
+      const Eigen::Index len = m - c;
+      const double* x = &a(c, c);
+      double* u = &v(c, c);
+      double norm2 = 0.0;
+      for (Eigen::Index i = 0; i < len; ++i) {
+        u[i] = x[i];
+        norm2 += x[i] * x[i];
+      }
+      const double norm = std::sqrt(norm2);
+      u[0] -= x[0] >= 0.0 ? -norm : norm;
+      double uu = 0.0;
+      for (Eigen::Index i = 0; i < len; ++i) uu += u[i] * u[i];
+      scale(c) = uu > 0.0 ? 2.0 / uu : 0.0;  // no reflection for a zero column
+      for (Eigen::Index col = c; col < k; ++col) reflect(u, scale(c), &a(c, col), len);
+    }
+    r = a.topRows(k).triangularView<Eigen::Upper>();
+    // Z = Q [0; I]: each unit column reflected, the last reflection first.
+    z.setZero(m, m - k);
+    for (Eigen::Index col = 0; col < m - k; ++col) z(k + col, col) = 1.0;
+    for (Eigen::Index c = k - 1; c >= 0; --c)
+      for (Eigen::Index col = 0; col < m - k; ++col) reflect(&v(c, c), scale(c), &z(c, col), m - c);
+  }
+  // out = Q_1 w = Q [w; 0] (w: k entries).
+  void q1(const Eigen::VectorXd& w, Eigen::VectorXd& out) const {
+    out.setZero(m);
+    out.head(k) = w;
+    for (Eigen::Index c = k - 1; c >= 0; --c) reflect(&v(c, c), scale(c), &out(c), m - c);
+  }
+  // out = Q_1^T y (k entries): the first k of Q^T y, the first reflection first.
+  void q1t(const Eigen::VectorXd& y, Eigen::VectorXd& out, Eigen::VectorXd& work) const {
+    work = y;
+    for (Eigen::Index c = 0; c < k; ++c) reflect(&v(c, c), scale(c), &work(c), m - c);
+    out = work.head(k);
+  }
+};
 
 // y with (J J^T) y = rhs, by Cholesky of the small k x k Gram matrix of the rows J (k x m,
 // k < m), into `y`; false when that is not positive definite (J rank-deficient) or y is not
@@ -837,15 +859,15 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
       if (watched(j) && now(j) > 0.0) sol.blocked = static_cast<int>(j);
   };
   // The step's factorisations, their work space kept from step to step.
-  Eigen::MatrixXd q_basis(m, m), r_unused(k, k), z(m, m - k);
+  OrthogonalFactor qr;
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(m - k);
   for (int it = 0; it < problem.max_iterations && feasible && sol.blocked < 0; ++it) {
     if (g.lpNorm<Eigen::Infinity>() <= 1e-13 && stat.lpNorm<Eigen::Infinity>() <= 1e-11) {
       converged = true;
       break;
     }
-    orthogonal_factor(jac, q_basis, r_unused);
-    z = q_basis.rightCols(m - k);
+    qr.factor(jac);
+    const Eigen::MatrixXd& z = qr.z;
     lagrangian_hessian();
     const Eigen::MatrixXd hr = z.transpose() * hs * z;
     es.compute(hr);
@@ -1103,18 +1125,25 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
   // r times a time step, and the linearisation holds only so far (0.5 lost the report's
   // 7 Hz example and settled fewer random requests than 0.25).
   constexpr double kMaxStep = 0.25;
-  Eigen::MatrixXd q_e(m, m), r_e(ke, ke), y_basis(m, ke), z(m, m - ke);
+  OrthogonalFactor qr;
+  const Eigen::MatrixXd& z = qr.z;
+  const Eigen::MatrixXd& r_e = qr.r;
   std::vector<Eigen::Index> held_rows;  // the inequalities (rows of `at`) the last QP held
   // Each iteration's matrices, kept from one to the next (Eigen reallocates only when a size
   // changes): their allocation was a tenth of an iteration.
   std::vector<Eigen::Index> rows;
   RowMatrix held, j_rows_i;
   Eigen::MatrixXd wz, hz, az, h_r, ci;
-  Eigen::VectorXd held_c, d_p1, d_p, di, g_r, d, lambda, rest, nu, wd, xt;
+  Eigen::VectorXd held_c, d_p1, d_p, di, g_r, d, lambda, rest, nu, wd, xt, y_k, q_work;
   Eigen::LLT<Eigen::MatrixXd> llt(m - ke);
   double radius = kMaxStep;
   int crawling = 0;
   std::vector<double> violations;  // violation_sum at each iterate
+  // The last iterate that was nearly converged (its step and violation below these): the
+  // answer when a later iteration fails (a step off such a point can crawl where the reduced
+  // Hessian is nearly singular); the caller settles and verifies it.
+  constexpr double kNearStep = 1e-3, kNearViolation = 1e-6;
+  std::optional<SqpSolution> near;
   for (int it = 0; it < max_iterations; ++it) {
     for (const Eigen::VectorXd& k : known_x)
       if ((x - k).lpNorm<Eigen::Infinity>() < kKnownDistance)
@@ -1128,14 +1157,12 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
     }
     // The equalities eliminated: d = d_p + Z y, with d_p their minimum-norm step
     // (J_E d_p = -c_E) and Z an orthonormal basis of J_E's null space (QR of J_E^T = Q R).
-    orthogonal_factor(at.jeq, q_e, r_e);
+    qr.factor(at.jeq);
     const double r_max = ke > 0 ? r_e.diagonal().cwiseAbs().maxCoeff() : 1.0;
     if (ke > 0 && !(r_e.diagonal().cwiseAbs().minCoeff() > 1e-12 * r_max))
       return no_solution("the equalities' Jacobian is rank deficient at the point");
-    y_basis = q_e.leftCols(ke);
-    z = q_e.rightCols(m - ke);
-    d_p1.noalias() =
-        y_basis.lazyProduct(r_e.transpose().triangularView<Eigen::Lower>().solve(-at.eq));
+    y_k = r_e.transpose().triangularView<Eigen::Lower>().solve(-at.eq);
+    qr.q1(y_k, d_p1);
     // The reduced model, convex: Z^T W Z plus sigma times the squares of the inequalities the
     // last subproblem held (which leaves the curvature on their common null space, the one an
     // optimum's convergence rests on, untouched), sigma raised tenfold from 0 until it is
@@ -1222,7 +1249,8 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
     if (sigma != 0.0) rest.noalias() += sigma * held.transpose() * (held * d + held_c);
     for (const Eigen::Index r : rows)  // lambda is zero off the finite rows
       if (lambda(r) != 0.0) rest += lambda(r) * at.jineq.row(r).transpose();
-    nu.noalias() = -r_e.triangularView<Eigen::Upper>().solve(y_basis.transpose().lazyProduct(rest));
+    qr.q1t(rest, y_k, q_work);
+    nu.noalias() = -r_e.triangularView<Eigen::Upper>().solve(y_k);
     const double viol = violation_sum(at);
     no_shorter = viol < kNoShorterViolation && x(last) > shortest_known ? no_shorter + 1 : 0;
     if (no_shorter >= kNoShorterIterations) return no_solution("no shorter than a known point");
@@ -1231,6 +1259,7 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
     // off the constraints (where it converges, the violation falls faster than that).
     violations.push_back(viol);
     if (it >= 4 && viol > 1e-6 && viol > 0.9 * violations[static_cast<std::size_t>(it - 4)]) {
+      if (near) return *near;
       return no_solution("SQP stalled at violation " + format_number(viol));
     }
     // The QP's active inequalities (limits, then partial sums in all_constraints' order).
@@ -1257,6 +1286,7 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
       return out;
     };
     if (step_size <= 1e-9 && violation(at) <= 1e-10) return converged();
+    if (step_size <= kNearStep && violation(at) <= kNearViolation) near = converged();
     rho = std::max(
         rho, 1.5 * std::max(nu.lpNorm<Eigen::Infinity>(), lambda.lpNorm<Eigen::Infinity>()) + 1e-3);
     // The step held to `radius` (kMaxStep, halved to what the last line search took when it
@@ -1308,12 +1338,18 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
         taken = alpha;
       }
     }
-    if (!accepted) return no_solution("the line search on the merit function failed");
+    if (!accepted) {
+      if (near) return *near;
+      return no_solution("the line search on the merit function failed");
+    }
     radius = taken == 1.0 ? std::min(kMaxStep, 2.0 * radius) : taken * d.lpNorm<Eigen::Infinity>();
     // A line search that keeps cutting the step to 1/16 or less makes no headway (the model is
     // poor there): given up after three in a row.
     crawling = taken <= 1.0 / 16 ? crawling + 1 : 0;
-    if (crawling >= 3) return no_solution("SQP crawls (three steps in a row cut to 1/16 or less)");
+    if (crawling >= 3) {
+      if (near) return *near;
+      return no_solution("SQP crawls (three steps in a row cut to 1/16 or less)");
+    }
     // A full step below 1e-6 onto a point that meets the constraints to 1e-10 converged: the
     // next iteration would only confirm it (its step, quadratically smaller, is what the test
     // above waits for), at the cost of another Hessian, basis and subproblem (the bench grid's
@@ -1327,6 +1363,7 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
     held_rows.clear();
     for (const Eigen::Index r : qp->active) held_rows.push_back(rows[static_cast<std::size_t>(r)]);
   }
+  if (near) return *near;
   return no_solution("SQP did not converge in " + std::to_string(max_iterations) + " iterations");
 }
 
