@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
@@ -17,6 +18,264 @@ namespace {
 template <class M>
 void require_all_finite(const char* where, const char* name, const M& m) {
   if (!m.allFinite()) fail_input(where, std::string(name) + " has an entry that is not finite");
+}
+
+// The method for G of m x m, m = M when M > 0 (the loops' trip counts then known to the
+// compiler: unrolled for the SQP's reduced programmes of 2 to 6 unknowns, a third of the
+// instructions), else g.rows(). Inputs validated by solve_dense_qp.
+template <int M>
+Expected<DenseQpSolution> dense_qp_core(const Eigen::MatrixXd& g, const Eigen::VectorXd& a,
+                                        const Eigen::MatrixXd& ce, const Eigen::VectorXd& de,
+                                        const Eigen::MatrixXd& ci, const Eigen::VectorXd& di) {
+  constexpr const char* kWhere = "shaping::solve_dense_qp";
+  const Eigen::Index m = M > 0 ? M : g.rows();
+  // G = L L^T. Every constraint as n^T x >= b (an equality n^T x = b), the rows scaled to unit
+  // norm so one tolerance serves all: the equalities first, then the inequalities (n = -Ci_i,
+  // b = -di_i). Per constraint, w = L^-1 n and G^-1 n = L^-T w, formed once: the active set's
+  // Gram matrix N^T G^-1 N is W^T W, and each step needs G^-1 n of the active ones and the
+  // joining one. Plain loops over contiguous rows (one per constraint), the work space kept per
+  // thread: at these sizes (the SQP's reduced programmes have 2 to 6 unknowns and about 20
+  // rows) Eigen's dynamic-size products and triangular solves cost several times as much.
+  thread_local Eigen::LLT<Eigen::MatrixXd> llt;
+  llt.compute(g);
+  if (llt.info() != Eigen::Success)
+    fail_input(kWhere, "G is not positive definite (its Cholesky factorisation fails)");
+  const Eigen::MatrixXd& l = llt.matrixLLT();  // lower triangle: L
+  const Eigen::Index ke = ce.rows(), ki = ci.rows(), most = ke + ki;
+  const auto mm = static_cast<std::size_t>(m), kk = static_cast<std::size_t>(most);
+  thread_local std::vector<double> nn, wn, gn, b, scale, x, z, u, r, gram, t;
+  thread_local std::vector<Eigen::Index> act;
+  thread_local std::vector<char> held;
+  nn.resize(kk * mm);
+  wn.resize(kk * mm);
+  gn.resize(kk * mm);
+  b.resize(kk);
+  scale.resize(kk);
+  x.resize(mm);
+  z.resize(mm);
+  u.resize(kk);
+  r.resize(kk);
+  gram.resize(kk * kk);
+  t.resize(mm);
+  held.assign(kk, 0);
+  auto dot = [m](const double* p, const double* q) {
+    double s = 0.0;
+    for (Eigen::Index i = 0; i < m; ++i) s += p[i] * q[i];
+    return s;
+  };
+  // out = L^-1 v (forward substitution), then G^-1 v = L^-T out into `g_out` (back substitution).
+  auto lower_solve = [&](const double* v, double* out) {
+    for (Eigen::Index i = 0; i < m; ++i) {
+      double s = v[i];
+      for (Eigen::Index j = 0; j < i; ++j) s -= l(i, j) * out[j];
+      out[i] = s / l(i, i);
+    }
+  };
+  auto upper_solve = [&](const double* v, double* out) {  // L^T out = v
+    for (Eigen::Index i = m - 1; i >= 0; --i) {
+      double s = v[i];
+      for (Eigen::Index j = i + 1; j < m; ++j) s -= l(j, i) * out[j];
+      out[i] = s / l(i, i);
+    }
+  };
+  for (Eigen::Index c = 0; c < most; ++c) {
+    double* n = &nn[static_cast<std::size_t>(c) * mm];
+    double bc = 0.0;
+    if (c < ke) {
+      for (Eigen::Index i = 0; i < m; ++i) n[i] = ce(c, i);
+      bc = de(c);
+    } else {
+      for (Eigen::Index i = 0; i < m; ++i) n[i] = -ci(c - ke, i);
+      bc = -di(c - ke);
+    }
+    const double norm = std::sqrt(dot(n, n));
+    const double sc = norm > 0.0 ? norm : 1.0;
+    for (Eigen::Index i = 0; i < m; ++i) n[i] /= sc;
+    scale[static_cast<std::size_t>(c)] = sc;
+    b[static_cast<std::size_t>(c)] = bc / sc;
+    double* w = &wn[static_cast<std::size_t>(c) * mm];
+    lower_solve(n, w);
+    upper_solve(w, &gn[static_cast<std::size_t>(c) * mm]);
+  }
+  auto n_of = [&](Eigen::Index c) { return &nn[static_cast<std::size_t>(c) * mm]; };
+  auto w_of = [&](Eigen::Index c) { return &wn[static_cast<std::size_t>(c) * mm]; };
+  auto gn_of = [&](Eigen::Index c) { return &gn[static_cast<std::size_t>(c) * mm]; };
+
+  DenseQpSolution out;
+  // The unconstrained minimum x = -G^-1 a.
+  for (Eigen::Index i = 0; i < m; ++i) z[static_cast<std::size_t>(i)] = -a(i);
+  lower_solve(z.data(), t.data());
+  upper_solve(t.data(), x.data());
+  // The active constraints and their multipliers u (G x + a = sum u_i n_i): independent
+  // normals, so at most m of them but for rounding on nearly dependent ones.
+  act.clear();
+  act.reserve(kk);
+  Eigen::Index q = 0;  // act.size()
+  // z = H n_p (the primal step) and r = N* n_p (the dual step) for the active set's N:
+  // N* = (N^T G^-1 N)^-1 N^T G^-1 and H = G^-1 - G^-1 N N*.
+  auto directions = [&](Eigen::Index p) {
+    const double* gp = gn_of(p);
+    for (std::size_t i = 0; i < mm; ++i) z[i] = gp[i];
+    if (q == 0) return;
+    const auto qq = static_cast<std::size_t>(q);
+    // The Gram matrix W_A^T W_A (lower triangle, row-major q x q) and W_A^T w_p.
+    const double* wp = w_of(p);
+    for (std::size_t i = 0; i < qq; ++i) {
+      const double* wi = w_of(act[i]);
+      r[i] = dot(wi, wp);
+      for (std::size_t j = 0; j <= i; ++j) gram[i * qq + j] = dot(wi, w_of(act[j]));
+    }
+    // Cholesky in place: the Gram matrix of independent normals is positive definite; LDLT
+    // takes over where rounding on nearly dependent ones spoils that.
+    bool pd = true;
+    for (std::size_t j = 0; j < qq && pd; ++j) {
+      double d = gram[j * qq + j];
+      for (std::size_t k = 0; k < j; ++k) d -= gram[j * qq + k] * gram[j * qq + k];
+      if (!(d > 0.0)) {
+        pd = false;
+        break;
+      }
+      const double ljj = std::sqrt(d);
+      gram[j * qq + j] = ljj;
+      for (std::size_t i = j + 1; i < qq; ++i) {
+        double s = gram[i * qq + j];
+        for (std::size_t k = 0; k < j; ++k) s -= gram[i * qq + k] * gram[j * qq + k];
+        gram[i * qq + j] = s / ljj;
+      }
+    }
+    if (pd) {
+      for (std::size_t i = 0; i < qq; ++i) {  // L y = r
+        double s = r[i];
+        for (std::size_t k = 0; k < i; ++k) s -= gram[i * qq + k] * r[k];
+        r[i] = s / gram[i * qq + i];
+      }
+      for (std::size_t i = qq; i-- > 0;) {  // L^T r = y
+        double s = r[i];
+        for (std::size_t k = i + 1; k < qq; ++k) s -= gram[k * qq + i] * r[k];
+        r[i] = s / gram[i * qq + i];
+      }
+    } else {
+      Eigen::MatrixXd full(q, q);
+      Eigen::VectorXd rhs(q);
+      for (std::size_t i = 0; i < qq; ++i) {
+        const double* wi = w_of(act[i]);
+        rhs(static_cast<Eigen::Index>(i)) = dot(wi, wp);
+        for (std::size_t j = 0; j <= i; ++j)
+          full(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = dot(wi, w_of(act[j]));
+      }
+      const Eigen::VectorXd sol = full.selfadjointView<Eigen::Lower>().ldlt().solve(rhs);
+      for (std::size_t i = 0; i < qq; ++i) r[i] = sol(static_cast<Eigen::Index>(i));
+    }
+    for (std::size_t i = 0; i < qq; ++i) {
+      const double* gi = gn_of(act[i]);
+      for (std::size_t j = 0; j < mm; ++j) z[j] -= r[i] * gi[j];
+    }
+  };
+  auto dependent = [&](Eigen::Index p) {
+    // n_p in the span of the active normals: its curvature along z is rounding.
+    return dot(z.data(), n_of(p)) <= 1e-12 * dot(w_of(p), w_of(p));
+  };
+  auto join = [&](Eigen::Index p, double up) {
+    act.push_back(p);
+    held[static_cast<std::size_t>(p)] = 1;
+    u[static_cast<std::size_t>(q++)] = up;
+  };
+  auto x_inf = [&] {
+    double v = 0.0;
+    for (std::size_t i = 0; i < mm; ++i) v = std::max(v, std::abs(x[i]));
+    return v;
+  };
+  auto step = [&](double s) {  // x += s z, u -= s r (active part)
+    for (std::size_t i = 0; i < mm; ++i) x[i] += s * z[i];
+    for (std::size_t i = 0; i < static_cast<std::size_t>(q); ++i) u[i] -= s * r[i];
+  };
+  const double tol = 1e-11;
+  const int max_steps = 10 * static_cast<int>(m + ke + ki);
+
+  for (Eigen::Index p = 0; p < ke; ++p) {
+    directions(p);
+    const double s = dot(n_of(p), x.data()) - b[static_cast<std::size_t>(p)];
+    if (dependent(p)) {
+      if (std::abs(s) > tol * (1.0 + x_inf()))
+        return no_solution("the equalities are inconsistent (equality " + std::to_string(p) +
+                           " contradicts the ones before it)");
+      continue;
+    }
+    const double tp = -s / dot(z.data(), n_of(p));
+    step(tp);
+    join(p, tp);
+    ++out.steps;
+  }
+
+  for (;;) {
+    // The most violated inequality.
+    Eigen::Index p = -1;
+    double worst = -tol * (1.0 + x_inf());
+    for (Eigen::Index i = ke; i < most; ++i) {
+      if (held[static_cast<std::size_t>(i)]) continue;
+      const double s = dot(n_of(i), x.data()) - b[static_cast<std::size_t>(i)];
+      if (s < worst) {
+        worst = s;
+        p = i;
+      }
+    }
+    if (p < 0) break;
+    double up = 0.0;  // p's multiplier as it joins
+    for (;;) {
+      if (++out.steps > max_steps)
+        return no_solution("the active set did not settle within " + std::to_string(max_steps) +
+                           " steps");
+      directions(p);
+      // The dual step's limit: the first active inequality whose multiplier reaches zero.
+      double t1 = std::numeric_limits<double>::infinity();
+      std::size_t leave = act.size();
+      for (std::size_t j = 0; j < act.size(); ++j)
+        if (act[j] >= ke && r[j] > 0.0) {
+          const double tj = u[j] / r[j];
+          if (tj < t1) {
+            t1 = tj;
+            leave = j;
+          }
+        }
+      const bool dep = dependent(p);
+      if (dep && leave == act.size())
+        return no_solution("the constraints are inconsistent (inequality " +
+                           std::to_string(p - ke) + " cannot be met with the others)");
+      const double s = dot(n_of(p), x.data()) - b[static_cast<std::size_t>(p)];
+      const double t2 = dep ? std::numeric_limits<double>::infinity() : -s / dot(z.data(), n_of(p));
+      const double tt = std::min(t1, t2);
+      if (dep) {
+        for (std::size_t i = 0; i < static_cast<std::size_t>(q); ++i) u[i] -= tt * r[i];
+      } else {
+        step(tt);
+      }
+      up += tt;
+      if (t2 <= t1) {
+        join(p, up);
+        break;
+      }
+      // An inequality leaves (its multiplier is zero); p is tried again against the rest.
+      held[static_cast<std::size_t>(act[leave])] = 0;
+      act.erase(act.begin() + static_cast<std::ptrdiff_t>(leave));
+      for (std::size_t j = leave; j + 1 < static_cast<std::size_t>(q); ++j) u[j] = u[j + 1];
+      --q;
+    }
+  }
+
+  out.x = Eigen::Map<const Eigen::VectorXd>(x.data(), m);
+  out.eq_multipliers = Eigen::VectorXd::Zero(ke);
+  out.ineq_multipliers = Eigen::VectorXd::Zero(ki);
+  for (std::size_t j = 0; j < act.size(); ++j) {
+    const Eigen::Index c = act[j];
+    const double v = u[j] / scale[static_cast<std::size_t>(c)];
+    if (c < ke) {
+      out.eq_multipliers(c) = -v;
+    } else {
+      out.ineq_multipliers(c - ke) = std::max(0.0, v);
+      out.active.push_back(c - ke);
+    }
+  }
+  return out;
 }
 
 }  // namespace
@@ -46,189 +305,22 @@ Expected<DenseQpSolution> solve_dense_qp(const Eigen::MatrixXd& g, const Eigen::
   require_all_finite(kWhere, "de", de);
   require_all_finite(kWhere, "Ci", ci);
   require_all_finite(kWhere, "di", di);
-  // The work space, kept per thread (Eigen reallocates only when a size changes): the SQP
-  // solves one programme of the same shape per iteration, and allocating these each time was
-  // a tenth of a limited negative ZV design.
-  thread_local struct {
-    Eigen::LLT<Eigen::MatrixXd> llt;
-    Eigen::MatrixXd g_inv, nn, g_nn, gram_store;
-    Eigen::VectorXd b, scale, x, u_store, r_store, z, slack;
-    std::vector<Eigen::Index> act;
-  } work;
-  Eigen::LLT<Eigen::MatrixXd>& llt = work.llt;
-  llt.compute(g);
-  if (llt.info() != Eigen::Success)
-    fail_input(kWhere, "G is not positive definite (its Cholesky factorisation fails)");
-  Eigen::MatrixXd& g_inv = work.g_inv;
-  g_inv.setIdentity(m, m);
-  llt.solveInPlace(g_inv);
-
-  // Every constraint as n^T x >= b (an equality n^T x = b), the rows scaled to unit norm so
-  // one tolerance serves all: the equalities first, then the inequalities (n = -Ci_i, b = -di_i).
-  const Eigen::Index ke = ce.rows(), ki = ci.rows();
-  Eigen::MatrixXd& nn = work.nn;
-  Eigen::VectorXd &b = work.b, &scale = work.scale;
-  nn.resize(m, ke + ki);
-  b.resize(ke + ki);
-  scale.resize(ke + ki);
-  if (ke > 0) nn.leftCols(ke) = ce.transpose();
-  if (ki > 0) nn.rightCols(ki) = -ci.transpose();
-  b.head(ke) = de;
-  b.tail(ki) = -di;
-  for (Eigen::Index i = 0; i < ke + ki; ++i) {
-    const double norm = nn.col(i).norm();
-    scale(i) = norm > 0.0 ? norm : 1.0;
-    nn.col(i) /= scale(i);
-    b(i) /= scale(i);
+  switch (m) {
+    case 1:
+      return dense_qp_core<1>(g, a, ce, de, ci, di);
+    case 2:
+      return dense_qp_core<2>(g, a, ce, de, ci, di);
+    case 3:
+      return dense_qp_core<3>(g, a, ce, de, ci, di);
+    case 4:
+      return dense_qp_core<4>(g, a, ce, de, ci, di);
+    case 5:
+      return dense_qp_core<5>(g, a, ce, de, ci, di);
+    case 6:
+      return dense_qp_core<6>(g, a, ce, de, ci, di);
+    default:
+      return dense_qp_core<0>(g, a, ce, de, ci, di);
   }
-  // G^-1 n for every constraint, formed once: each step needs the active ones and the joining one.
-  Eigen::MatrixXd& g_nn = work.g_nn;
-  g_nn = g_inv.lazyProduct(nn);  // small: no blocked product
-
-  DenseQpSolution out;
-  Eigen::VectorXd& x = work.x;
-  x.noalias() = -g_inv.lazyProduct(a);
-  // The active constraints (columns of nn) and their multipliers u (G x + a = sum u_i n_i):
-  // independent normals, so at most m of them but for rounding on nearly dependent ones.
-  const Eigen::Index most = ke + ki;
-  std::vector<Eigen::Index>& act = work.act;
-  act.clear();
-  act.reserve(static_cast<std::size_t>(most));
-  Eigen::VectorXd &u_store = work.u_store, &r_store = work.r_store, &z = work.z,
-                  &slack = work.slack;
-  u_store.resize(most);
-  r_store.resize(most);
-  z.resize(m);
-  slack.resize(most);
-  Eigen::MatrixXd& gram_store = work.gram_store;
-  gram_store.resize(most, most);
-  Eigen::Index q = 0;  // act.size()
-  auto u = [&] { return u_store.head(q); };
-  auto r = [&] { return r_store.head(q); };
-  // z = H n_p (the primal step) and r = N* n_p (the dual step) for the active set's N:
-  // N* = (N^T G^-1 N)^-1 N^T G^-1 and H = G^-1 - G^-1 N N*.
-  auto directions = [&](Eigen::Index p) {
-    z = g_nn.col(p);
-    if (q == 0) return;
-    // The active normals' Gram matrix N^T G^-1 N (lower triangle) and N^T G^-1 n_p.
-    auto gram = gram_store.topLeftCorner(q, q);
-    auto fill = [&] {
-      for (Eigen::Index i = 0; i < q; ++i) {
-        const Eigen::Index c = act[static_cast<std::size_t>(i)];
-        r_store(i) = nn.col(c).dot(g_nn.col(p));
-        for (Eigen::Index j = 0; j <= i; ++j)
-          gram(i, j) = nn.col(c).dot(g_nn.col(act[static_cast<std::size_t>(j)]));
-      }
-    };
-    fill();
-    auto rq = r_store.head(q);
-    // Cholesky in place (no allocation per step): the Gram matrix of independent normals is
-    // positive definite; LDLT takes over where rounding on nearly dependent ones spoils that.
-    Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> chol(gram);
-    if (chol.info() == Eigen::Success) {
-      chol.solveInPlace(rq);
-    } else {
-      fill();
-      const Eigen::VectorXd rhs = rq;
-      rq = Eigen::MatrixXd(gram).selfadjointView<Eigen::Lower>().ldlt().solve(rhs);
-    }
-    for (Eigen::Index i = 0; i < q; ++i)
-      z.noalias() -= r_store(i) * g_nn.col(act[static_cast<std::size_t>(i)]);
-  };
-  auto dependent = [&](Eigen::Index p) {
-    // n_p in the span of the active normals: its curvature along z is rounding.
-    return z.dot(nn.col(p)) <= 1e-12 * nn.col(p).dot(g_nn.col(p));
-  };
-  auto join = [&](Eigen::Index p, double up) {
-    act.push_back(p);
-    u_store(q++) = up;
-  };
-  const double tol = 1e-11;
-  const int max_steps = 10 * static_cast<int>(m + ke + ki);
-
-  for (Eigen::Index p = 0; p < ke; ++p) {
-    directions(p);
-    const double s = nn.col(p).dot(x) - b(p);
-    if (dependent(p)) {
-      if (std::abs(s) > tol * (1.0 + x.lpNorm<Eigen::Infinity>()))
-        return no_solution("the equalities are inconsistent (equality " + std::to_string(p) +
-                           " contradicts the ones before it)");
-      continue;
-    }
-    const double t = -s / z.dot(nn.col(p));
-    x += t * z;
-    u() -= t * r();
-    join(p, t);
-    ++out.steps;
-  }
-
-  for (;;) {
-    // The most violated inequality.
-    Eigen::Index p = -1;
-    double worst = -tol * (1.0 + x.lpNorm<Eigen::Infinity>());
-    slack.noalias() = nn.transpose().lazyProduct(x);  // every row's n^T x at once
-    for (Eigen::Index i = ke; i < ke + ki; ++i) {
-      if (std::find(act.begin(), act.end(), i) != act.end()) continue;
-      const double s = slack(i) - b(i);
-      if (s < worst) {
-        worst = s;
-        p = i;
-      }
-    }
-    if (p < 0) break;
-    double up = 0.0;  // p's multiplier as it joins
-    for (;;) {
-      if (++out.steps > max_steps)
-        return no_solution("the active set did not settle within " + std::to_string(max_steps) +
-                           " steps");
-      directions(p);
-      // The dual step's limit: the first active inequality whose multiplier reaches zero.
-      double t1 = std::numeric_limits<double>::infinity();
-      std::size_t leave = act.size();
-      for (std::size_t j = 0; j < act.size(); ++j)
-        if (act[j] >= ke && r_store(static_cast<Eigen::Index>(j)) > 0.0) {
-          const double t =
-              u_store(static_cast<Eigen::Index>(j)) / r_store(static_cast<Eigen::Index>(j));
-          if (t < t1) {
-            t1 = t;
-            leave = j;
-          }
-        }
-      const bool dep = dependent(p);
-      if (dep && leave == act.size())
-        return no_solution("the constraints are inconsistent (inequality " +
-                           std::to_string(p - ke) + " cannot be met with the others)");
-      const double s = nn.col(p).dot(x) - b(p);
-      const double t2 = dep ? std::numeric_limits<double>::infinity() : -s / z.dot(nn.col(p));
-      const double t = std::min(t1, t2);
-      if (!dep) x += t * z;
-      u() -= t * r();
-      up += t;
-      if (t2 <= t1) {
-        join(p, up);
-        break;
-      }
-      // An inequality leaves (its multiplier is zero); p is tried again against the rest.
-      act.erase(act.begin() + static_cast<std::ptrdiff_t>(leave));
-      for (auto j = static_cast<Eigen::Index>(leave); j + 1 < q; ++j) u_store(j) = u_store(j + 1);
-      --q;
-    }
-  }
-
-  out.x = x;
-  out.eq_multipliers = Eigen::VectorXd::Zero(ke);
-  out.ineq_multipliers = Eigen::VectorXd::Zero(ki);
-  for (std::size_t j = 0; j < act.size(); ++j) {
-    const Eigen::Index c = act[j];
-    const double v = u_store(static_cast<Eigen::Index>(j)) / scale(c);
-    if (c < ke) {
-      out.eq_multipliers(c) = -v;
-    } else {
-      out.ineq_multipliers(c - ke) = std::max(0.0, v);
-      out.active.push_back(c - ke);
-    }
-  }
-  return out;
 }
 
 }  // namespace quell::shaping
