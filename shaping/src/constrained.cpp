@@ -616,12 +616,22 @@ struct OrthogonalFactor {
     for (Eigen::Index i = 0; i < len; ++i) y[i] -= f * u[i];
   }
 
-  void factor(const RowMatrix& j) {
+  // The factorisation for m = M columns of J when M > 0, else j.cols(). The reflections are
+  // applied over whole columns (v is zero above each vector's first row, so the sums and
+  // updates are exactly those of the rows from it on), and with M known the loops unroll.
+  template <int M>
+  void factor_sized(const RowMatrix& j) {
     k = j.rows();
-    m = j.cols();
+    m = M > 0 ? M : j.cols();
     a = j.transpose();
     v.setZero(m, k);
     scale.resize(k);
+    auto whole = [this](const double* u, double s, double* y) {
+      double dot = 0.0;
+      for (Eigen::Index i = 0; i < (M > 0 ? M : m); ++i) dot += u[i] * y[i];
+      const double f = s * dot;
+      for (Eigen::Index i = 0; i < (M > 0 ? M : m); ++i) y[i] -= f * u[i];
+    };
     for (Eigen::Index c = 0; c < k; ++c) {
       const Eigen::Index len = m - c;
       const double* x = &a(c, c);
@@ -636,14 +646,30 @@ struct OrthogonalFactor {
       double uu = 0.0;
       for (Eigen::Index i = 0; i < len; ++i) uu += u[i] * u[i];
       scale(c) = uu > 0.0 ? 2.0 / uu : 0.0;  // no reflection for a zero column
-      for (Eigen::Index col = c; col < k; ++col) reflect(u, scale(c), &a(c, col), len);
+      for (Eigen::Index col = c; col < k; ++col) whole(&v(0, c), scale(c), &a(0, col));
     }
     r = a.topRows(k).triangularView<Eigen::Upper>();
     // Z = Q [0; I]: each unit column reflected, the last reflection first.
     z.setZero(m, m - k);
     for (Eigen::Index col = 0; col < m - k; ++col) z(k + col, col) = 1.0;
     for (Eigen::Index c = k - 1; c >= 0; --c)
-      for (Eigen::Index col = 0; col < m - k; ++col) reflect(&v(c, c), scale(c), &z(c, col), m - c);
+      for (Eigen::Index col = 0; col < m - k; ++col) whole(&v(0, c), scale(c), &z(0, col));
+  }
+  void factor(const RowMatrix& j) {
+    switch (j.cols()) {
+      case 5:
+        return factor_sized<5>(j);
+      case 7:
+        return factor_sized<7>(j);
+      case 9:
+        return factor_sized<9>(j);
+      case 11:
+        return factor_sized<11>(j);
+      case 13:
+        return factor_sized<13>(j);
+      default:
+        return factor_sized<0>(j);
+    }
   }
   // out = Q_1 w = Q [w; 0] (w: k entries).
   void q1(const Eigen::VectorXd& w, Eigen::VectorXd& out) const {

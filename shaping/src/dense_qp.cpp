@@ -43,7 +43,7 @@ Expected<DenseQpSolution> dense_qp_core(const Eigen::MatrixXd& g, const Eigen::V
   const Eigen::MatrixXd& l = llt.matrixLLT();  // lower triangle: L
   const Eigen::Index ke = ce.rows(), ki = ci.rows(), most = ke + ki;
   const auto mm = static_cast<std::size_t>(m), kk = static_cast<std::size_t>(most);
-  thread_local std::vector<double> nn, wn, gn, b, scale, x, z, u, r, gram, t;
+  thread_local std::vector<double> nn, wn, gn, b, scale, x, z, u, r, gram, t, lf, inv_d, inv_g;
   thread_local std::vector<Eigen::Index> act;
   thread_local std::vector<char> held;
   nn.resize(kk * mm);
@@ -56,6 +56,7 @@ Expected<DenseQpSolution> dense_qp_core(const Eigen::MatrixXd& g, const Eigen::V
   u.resize(kk);
   r.resize(kk);
   gram.resize(kk * kk);
+  inv_g.resize(kk);
   t.resize(mm);
   held.assign(kk, 0);
   auto dot = [m](const double* p, const double* q) {
@@ -63,19 +64,28 @@ Expected<DenseQpSolution> dense_qp_core(const Eigen::MatrixXd& g, const Eigen::V
     for (Eigen::Index i = 0; i < m; ++i) s += p[i] * q[i];
     return s;
   };
-  // out = L^-1 v (forward substitution), then G^-1 v = L^-T out into `g_out` (back substitution).
+  // L row-major and its diagonal's reciprocals (the solves below multiply: a division's
+  // latency was most of the QP's time).
+  lf.resize(mm * mm);
+  inv_d.resize(mm);
+  for (Eigen::Index i = 0; i < m; ++i) {
+    for (Eigen::Index j = 0; j <= i; ++j) lf[static_cast<std::size_t>(i * m + j)] = l(i, j);
+    inv_d[static_cast<std::size_t>(i)] = 1.0 / l(i, i);
+  }
+  // out = L^-1 v (forward substitution); L^T out = v (back substitution).
   auto lower_solve = [&](const double* v, double* out) {
     for (Eigen::Index i = 0; i < m; ++i) {
       double s = v[i];
-      for (Eigen::Index j = 0; j < i; ++j) s -= l(i, j) * out[j];
-      out[i] = s / l(i, i);
+      for (Eigen::Index j = 0; j < i; ++j) s -= lf[static_cast<std::size_t>(i * m + j)] * out[j];
+      out[i] = s * inv_d[static_cast<std::size_t>(i)];
     }
   };
-  auto upper_solve = [&](const double* v, double* out) {  // L^T out = v
+  auto upper_solve = [&](const double* v, double* out) {
     for (Eigen::Index i = m - 1; i >= 0; --i) {
       double s = v[i];
-      for (Eigen::Index j = i + 1; j < m; ++j) s -= l(j, i) * out[j];
-      out[i] = s / l(i, i);
+      for (Eigen::Index j = i + 1; j < m; ++j)
+        s -= lf[static_cast<std::size_t>(j * m + i)] * out[j];
+      out[i] = s * inv_d[static_cast<std::size_t>(i)];
     }
   };
   for (Eigen::Index c = 0; c < most; ++c) {
@@ -90,9 +100,10 @@ Expected<DenseQpSolution> dense_qp_core(const Eigen::MatrixXd& g, const Eigen::V
     }
     const double norm = std::sqrt(dot(n, n));
     const double sc = norm > 0.0 ? norm : 1.0;
-    for (Eigen::Index i = 0; i < m; ++i) n[i] /= sc;
+    const double inv_sc = 1.0 / sc;
+    for (Eigen::Index i = 0; i < m; ++i) n[i] *= inv_sc;
     scale[static_cast<std::size_t>(c)] = sc;
-    b[static_cast<std::size_t>(c)] = bc / sc;
+    b[static_cast<std::size_t>(c)] = bc * inv_sc;
     double* w = &wn[static_cast<std::size_t>(c) * mm];
     lower_solve(n, w);
     upper_solve(w, &gn[static_cast<std::size_t>(c) * mm]);
@@ -135,24 +146,25 @@ Expected<DenseQpSolution> dense_qp_core(const Eigen::MatrixXd& g, const Eigen::V
         pd = false;
         break;
       }
-      const double ljj = std::sqrt(d);
+      const double ljj = std::sqrt(d), inv = 1.0 / ljj;
       gram[j * qq + j] = ljj;
+      inv_g[j] = inv;
       for (std::size_t i = j + 1; i < qq; ++i) {
         double s = gram[i * qq + j];
         for (std::size_t k = 0; k < j; ++k) s -= gram[i * qq + k] * gram[j * qq + k];
-        gram[i * qq + j] = s / ljj;
+        gram[i * qq + j] = s * inv;
       }
     }
     if (pd) {
       for (std::size_t i = 0; i < qq; ++i) {  // L y = r
         double s = r[i];
         for (std::size_t k = 0; k < i; ++k) s -= gram[i * qq + k] * r[k];
-        r[i] = s / gram[i * qq + i];
+        r[i] = s * inv_g[i];
       }
       for (std::size_t i = qq; i-- > 0;) {  // L^T r = y
         double s = r[i];
         for (std::size_t k = i + 1; k < qq; ++k) s -= gram[k * qq + i] * r[k];
-        r[i] = s / gram[i * qq + i];
+        r[i] = s * inv_g[i];
       }
     } else {
       Eigen::MatrixXd full(q, q);
