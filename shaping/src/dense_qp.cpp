@@ -43,7 +43,7 @@ Expected<DenseQpSolution> dense_qp_core(const Eigen::MatrixXd& g, const Eigen::V
   const Eigen::MatrixXd& l = llt.matrixLLT();  // lower triangle: L
   const Eigen::Index ke = ce.rows(), ki = ci.rows(), most = ke + ki;
   const auto mm = static_cast<std::size_t>(m), kk = static_cast<std::size_t>(most);
-  thread_local std::vector<double> nn, wn, gn, b, scale, x, z, u, r, gram, t, lf, inv_d, inv_g;
+  thread_local std::vector<double> nn, wn, gn, b, scale, x, z, u, r, gram, t, li, inv_g;
   thread_local std::vector<Eigen::Index> act;
   thread_local std::vector<char> held;
   nn.resize(kk * mm);
@@ -64,28 +64,28 @@ Expected<DenseQpSolution> dense_qp_core(const Eigen::MatrixXd& g, const Eigen::V
     for (Eigen::Index i = 0; i < m; ++i) s += p[i] * q[i];
     return s;
   };
-  // L row-major and its diagonal's reciprocals (the solves below multiply: a division's
-  // latency was most of the QP's time).
-  lf.resize(mm * mm);
-  inv_d.resize(mm);
-  for (Eigen::Index i = 0; i < m; ++i) {
-    for (Eigen::Index j = 0; j <= i; ++j) lf[static_cast<std::size_t>(i * m + j)] = l(i, j);
-    inv_d[static_cast<std::size_t>(i)] = 1.0 / l(i, i);
-  }
-  // out = L^-1 v (forward substitution); L^T out = v (back substitution).
-  auto lower_solve = [&](const double* v, double* out) {
+  // L^-1 (lower triangular, row-major), by forward substitution on the unit columns, once:
+  // then each constraint's L^-1 n and L^-T w are products whose rows are independent (the
+  // substitutions' chains of dependent steps, once per constraint, were most of the QP's time).
+  li.assign(mm * mm, 0.0);
+  for (Eigen::Index c = 0; c < m; ++c)
+    for (Eigen::Index i = c; i < m; ++i) {
+      double s = i == c ? 1.0 : 0.0;
+      for (Eigen::Index j = c; j < i; ++j) s -= l(i, j) * li[static_cast<std::size_t>(j * m + c)];
+      li[static_cast<std::size_t>(i * m + c)] = s / l(i, i);
+    }
+  auto lower_solve = [&](const double* v, double* out) {  // out = L^-1 v
     for (Eigen::Index i = 0; i < m; ++i) {
-      double s = v[i];
-      for (Eigen::Index j = 0; j < i; ++j) s -= lf[static_cast<std::size_t>(i * m + j)] * out[j];
-      out[i] = s * inv_d[static_cast<std::size_t>(i)];
+      double s = 0.0;
+      for (Eigen::Index j = 0; j <= i; ++j) s += li[static_cast<std::size_t>(i * m + j)] * v[j];
+      out[i] = s;
     }
   };
-  auto upper_solve = [&](const double* v, double* out) {
-    for (Eigen::Index i = m - 1; i >= 0; --i) {
-      double s = v[i];
-      for (Eigen::Index j = i + 1; j < m; ++j)
-        s -= lf[static_cast<std::size_t>(j * m + i)] * out[j];
-      out[i] = s * inv_d[static_cast<std::size_t>(i)];
+  auto upper_solve = [&](const double* v, double* out) {  // out = L^-T v
+    for (Eigen::Index i = 0; i < m; ++i) {
+      double s = 0.0;
+      for (Eigen::Index j = i; j < m; ++j) s += li[static_cast<std::size_t>(j * m + i)] * v[j];
+      out[i] = s;
     }
   };
   for (Eigen::Index c = 0; c < most; ++c) {
