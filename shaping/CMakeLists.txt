@@ -14,3 +14,9 @@ quell_add_module(shaping
 # cannot fall out of step with it.
 add_executable(quell_make_si_table tools/make_si_table.cpp)
 target_link_libraries(quell_make_si_table PRIVATE quell::shaping)
+
+# The square solver's rows and Hessians are complex arithmetic on finite values (the inputs are
+# validated, the results checked finite): its products without C99 Annex G's NaN recovery,
+# whose check after every complex multiplication was 7 % of a limited negative EI design (the
+# products of finite values are the same; the file has no complex division).
+set_source_files_properties(src/square_solver.cpp PROPERTIES COMPILE_OPTIONS -fcx-fortran-rules)
