@@ -1,6 +1,7 @@
 #include "quell/shaping/square_solver.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <complex>
 #include <string>
@@ -22,18 +23,11 @@ using Unknowns = Eigen::Ref<const Eigen::VectorXd>;
 // evaluation of every solver, and allocating them each time was a tenth of an active-set
 // solve. Neither calls itself or the other.
 struct Scratch {
-  std::vector<std::complex<double>> lam, ex, dv, dvp, d0, d1;
+  std::vector<std::complex<double>> dv, dvp, d0, d1;
 };
 Scratch& scratch() {
   thread_local Scratch s;
   return s;
-}
-
-// exp(x) for a complex x of finite parts, as exp(Re x) (cos Im x + i sin Im x): glibc's cexp
-// computes the same products, but through its special-value checks (1 % of a limited negative
-// EI design).
-std::complex<double> unit_exp(std::complex<double> x) {
-  return std::polar(std::exp(x.real()), x.imag());
 }
 
 struct Layout {
@@ -67,6 +61,48 @@ struct Layout {
     return i == 0 ? 0.0 : z(static_cast<Eigen::Index>(time_offset() + i - 1));
   }
 };
+
+// Each impulse's lambda_i = -zeta_m (tau_n - tau_i) + i q tau_i (q = sqrt(1 - zeta_m^2)) and
+// E_i = exp(lambda_i r) at a ratio r for a mode's damping zeta_m: the one formula of the rows'
+// and the Hessians' exponentials. The last few sets are kept per thread and returned again for
+// the same times, ratio and damping (the same values, so a caller cannot tell): a Hessian
+// follows the rows at the same point, and its exponentials were a third of a limited negative
+// EI design's sine-cosine pairs. Valid until the next call.
+struct ImpulseTerms {
+  double r = 0.0, zeta = 0.0;
+  std::vector<double> taus;
+  std::vector<std::complex<double>> lam, ex;
+};
+const ImpulseTerms& impulse_terms(const Unknowns& z, const Layout& L, double r, double mode_zeta) {
+  constexpr std::size_t kKept = 8;
+  thread_local std::array<ImpulseTerms, kKept> ring;
+  thread_local std::size_t used = 0, next = 0;
+  const std::size_t n = L.n;
+  for (std::size_t e = 0; e < used; ++e) {
+    const ImpulseTerms& t = ring[e];
+    if (t.r != r || t.zeta != mode_zeta || t.taus.size() != n) continue;
+    bool same = true;
+    for (std::size_t i = 1; i < n && same; ++i) same = t.taus[i] == L.tau(z, i);
+    if (same) return t;
+  }
+  ImpulseTerms& t = ring[next];
+  next = (next + 1) % kKept;
+  used = std::min(used + 1, kKept);
+  t.r = r;
+  t.zeta = mode_zeta;
+  t.taus.resize(n);
+  t.lam.resize(n);
+  t.ex.resize(n);
+  const double q = std::sqrt(1.0 - mode_zeta * mode_zeta);
+  const double tau_n = L.tau(z, n - 1);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double tau = L.tau(z, i);
+    t.taus[i] = tau;
+    t.lam[i] = std::complex<double>(-mode_zeta * (tau_n - tau), q * tau);
+    t.ex[i] = std::polar(std::exp(-mode_zeta * r * (tau_n - tau)), r * q * tau);
+  }
+  return t;
+}
 
 struct Sums {
   double c = 0, s = 0, dc = 0, ds = 0;
@@ -194,23 +230,18 @@ void fill_jacobian(const Unknowns& z, const Layout& L, double zeta, Out& jac, do
   };
   const Eigen::Index last_col = tau_col(n - 1);
   Scratch& work = scratch();
-  work.lam.resize(n);
-  work.ex.resize(n);
   work.dv.resize(static_cast<std::size_t>(m));
   work.dvp.resize(static_cast<std::size_t>(m));
-  Cx* const lam = work.lam.data();
-  Cx* const ex = work.ex.data();
+  const Cx* lam = nullptr;
+  const Cx* ex = nullptr;
   Eigen::Map<Eigen::VectorXcd> dv(work.dv.data(), m), dvp(work.dvp.data(), m);
   Eigen::Index k = 0;
 
   auto terms = [&](double r, double mode_zeta) {
-    const double q = std::sqrt(1.0 - mode_zeta * mode_zeta);
-    for (std::size_t i = 0; i < n; ++i) {
-      const double tau = L.tau(z, i);
-      lam[i] = Cx(-mode_zeta * (tau_n - tau), q * tau);
-      ex[i] = std::polar(std::exp(-mode_zeta * r * (tau_n - tau)), r * q * tau);
-    }
-    return Cx(mode_zeta, q);  // d lambda_i / d tau_i
+    const ImpulseTerms& t = impulse_terms(z, L, r, mode_zeta);
+    lam = t.lam.data();
+    ex = t.ex.data();
+    return Cx(mode_zeta, std::sqrt(1.0 - mode_zeta * mode_zeta));  // d lambda_i / d tau_i
   };
   auto put_pair = [&](const Eigen::Map<Eigen::VectorXcd>& d, Cx value) {
     put_value(k, value.real());
@@ -390,30 +421,22 @@ void weighted_hessian(const Unknowns& z, const Layout& L, double zeta, const dou
   // A_i -> its amplitude column (free amplitudes), r -> ratio_col, and lambda_i by
   // coefficients on at most two time columns: beta on tau_i (i > 0) and -zeta on tau_n (i <
   // n - 1; tau_n's own term is beta - zeta). Without `second`, F_0 and F_1 alone, each
-  // impulse's lambda_i and exp(lambda_i r) kept for the pass with `second` that follows at the
-  // same ratio (the hump's), which takes them instead of the exponentials.
-  work.lam.resize(n);
-  work.ex.resize(n);
-  Cx* const lam_kept = work.lam.data();
-  Cx* const e_kept = work.ex.data();
-  bool kept = false;  // lam_kept, e_kept hold the last first pass's
+  // impulse's lambda_i and exp(lambda_i r) (impulse_terms, kept for the pass with `second`
+  // that follows at the same ratio, the hump's).
   auto feature = [&](double r, Eigen::Index ratio_col, double mode_zeta, Cx c0, Cx c1, Cx& f0,
                      Cx& f1, bool second) {
     const double q = std::sqrt(1.0 - mode_zeta * mode_zeta);
     const Cx beta(mode_zeta, q);
-    const bool reuse = second && kept;
-    kept = !second;
+    const ImpulseTerms& terms = impulse_terms(z, L, r, mode_zeta);
     d0.setZero();
     d1.setZero();
     f0 = f1 = 0.0;
     double h_rr = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
-      const double a = L.amp(z, i), tau = L.tau(z, i);
-      const Cx lam = reuse ? lam_kept[i] : Cx(-mode_zeta * (tau_n - tau), q * tau);
-      const Cx e = reuse ? e_kept[i] : unit_exp(lam * r);
+      const double a = L.amp(z, i);
+      const Cx lam = terms.lam[i];
+      const Cx e = terms.ex[i];
       if (!second) {
-        lam_kept[i] = lam;
-        e_kept[i] = e;
         f0 += a * e;
         f1 += a * lam * e;
         continue;
@@ -478,14 +501,14 @@ void weighted_hessian(const Unknowns& z, const Layout& L, double zeta, const dou
     const double q = std::sqrt(1.0 - mode_zeta * mode_zeta);
     const Cx beta(mode_zeta, q);
     const double tn = std::max(tau_n, 1e-300);
+    const ImpulseTerms& terms = impulse_terms(z, L, r, mode_zeta);
     for (int d = 1; d <= derivatives; ++d) {
       const Cx c(w[k], -w[k + 1]);
       const double dd = d;
       for (std::size_t i = 1; i < n; ++i) {
         const double a = L.amp(z, i), tau = L.tau(z, i);
         const Eigen::Index ac = L.free_amps ? static_cast<Eigen::Index>(i) : -1;
-        const Cx lam(-mode_zeta * (tau_n - tau), q * tau);
-        const Cx e = unit_exp(lam * r);
+        const Cx e = terms.ex[i];
         if (i + 1 == n) {  // rho = 1: g = E, E' = r i q E by tau_n
           const Cx e1 = r * Cx(0.0, q) * e;
           if (ac >= 0) sym(ac, last_col, (c * e1).real());

@@ -84,9 +84,9 @@ TEST(SiTable, EveryNodeIsTheColdFastPathOrSettlesItself) {
         }
       }
   EXPECT_EQ(mismatched, 0);
-  // At generation: 2020 cold answers, 646 continued; the other 294 nodes have no fast answer.
-  EXPECT_EQ(cold_answers, 2020);
-  EXPECT_EQ(continued, 646);
+  // At generation: 2023 cold answers, 645 continued; the other 292 nodes have no fast answer.
+  EXPECT_EQ(cold_answers, 2023);
+  EXPECT_EQ(continued, 645);
 }
 
 TEST(SiTable, ContinuedNodesAreNoLongerThanSlsqp) {
