@@ -608,12 +608,19 @@ struct OrthogonalFactor {
   Eigen::VectorXd scale;
   Eigen::Index k = 0, m = 0;
 
-  // H = I - s u u^T applied to the column y (both from row c on, len entries).
+  // H = I - s u u^T applied to the column y (both from row c on, len entries); the sum in two
+  // chains of additions (q1 and q1t apply the reflections one after another to one vector,
+  // where a single chain's latency was most of their time).
   static void reflect(const double* u, double s, double* y, Eigen::Index len) {
-    double dot = 0.0;
-    for (Eigen::Index i = 0; i < len; ++i) dot += u[i] * y[i];
-    const double f = s * dot;
-    for (Eigen::Index i = 0; i < len; ++i) y[i] -= f * u[i];
+    double d0 = 0.0, d1 = 0.0;
+    Eigen::Index i = 0;
+    for (; i + 1 < len; i += 2) {
+      d0 += u[i] * y[i];
+      d1 += u[i + 1] * y[i + 1];
+    }
+    if (i < len) d0 += u[i] * y[i];
+    const double f = s * (d0 + d1);
+    for (i = 0; i < len; ++i) y[i] -= f * u[i];
   }
 
   // The factorisation for m = M columns of J when M > 0, else j.cols(). The reflections are
