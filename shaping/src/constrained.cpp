@@ -820,7 +820,11 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
     int crawling = 0;
     for (int it = 0; it < steps; ++it) {
       if (!g.allFinite()) return false;
-      if (g.lpNorm<Eigen::Infinity>() < 1e-10) break;
+      // On to 1e-13, the reduced Newton loop's test below: a restore that stopped at 1e-10 left
+      // a point already on the rows (a settled SQP answer, 1e-11 off) a reduced Newton step,
+      // with a Hessian and an eigensolver, for the last digits a restore step takes (a limited
+      // negative ZVD design 7 % less time; SI's table gained three nodes).
+      if (g.lpNorm<Eigen::Infinity>() < 1e-13) break;
       min_norm_step(jac, g, restore_step);
       if (!restore_step.allFinite()) return false;
       const double norm0 = g.norm();
@@ -912,8 +916,8 @@ Expected<ActiveSetSolution> solve_min_length_active(const ActiveSetProblem& prob
     const Eigen::VectorXd dz =
         -(es.eigenvectors() * (es.eigenvectors().transpose() * gr).cwiseQuotient(lam));
     Eigen::VectorXd d = z * dz;
-    // The remainder left on the rows (|g| <= 1e-10 after the first restore, <= 1e-13 after
-    // a step's) is corrected with it.
+    // The remainder left on the rows (|g| <= 1e-13 after the first restore unless it stalled, and
+    // after a step's) is corrected with it.
     d += min_norm_solve(jac, -g);
     if (!d.allFinite()) break;
     if (d.norm() > radius) d *= radius / d.norm();

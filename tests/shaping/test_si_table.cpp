@@ -84,9 +84,9 @@ TEST(SiTable, EveryNodeIsTheColdFastPathOrSettlesItself) {
         }
       }
   EXPECT_EQ(mismatched, 0);
-  // At generation: 2023 cold answers, 645 continued; the other 292 nodes have no fast answer.
-  EXPECT_EQ(cold_answers, 2023);
-  EXPECT_EQ(continued, 645);
+  // At generation: 2024 cold answers, 647 continued; the other 289 nodes have no fast answer.
+  EXPECT_EQ(cold_answers, 2024);
+  EXPECT_EQ(continued, 647);
 }
 
 TEST(SiTable, ContinuedNodesAreNoLongerThanSlsqp) {
