@@ -1180,7 +1180,35 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
   // answer when a later iteration fails (a step off such a point can crawl where the reduced
   // Hessian is nearly singular); the caller settles and verifies it.
   constexpr double kNearStep = 1e-3, kNearViolation = 1e-6;
-  std::optional<SqpSolution> near;
+  // (kept lazily: the point, its violation and the subproblem's active rows)
+  Eigen::VectorXd near_x;
+  std::vector<Eigen::Index> near_rows, qp_rows;  // qp_rows: the last QP's active rows of `at`
+  double near_violation = 0.0;
+  bool near = false;
+  // The active inequalities `active_rows` (rows of all_constraints) into out's limits and
+  // partial sums, in all_constraints' order.
+  auto set_active = [&](const std::vector<Eigen::Index>& active_rows) {
+    out.active_limits.clear();
+    out.active_sums.clear();
+    for (const Eigen::Index row : active_rows) {
+      if (row < kl) {
+        out.active_limits.push_back(static_cast<std::size_t>(row));
+      } else if (problem.peak && row < kl + 2 * static_cast<Eigen::Index>(ev.n - 1)) {
+        const Eigen::Index j = (row - kl) / 2;
+        out.active_sums.push_back(
+            {static_cast<std::size_t>(j), (row - kl) % 2 == 0 ? 1.0 : -1.0, *problem.peak});
+      }
+    }
+  };
+  auto answer = [&](const Eigen::VectorXd& at_x, const std::vector<Eigen::Index>& active_rows,
+                    double max_violation) {
+    set_active(active_rows);
+    out.state = unpack_state(eqp, ev.full(at_x.data()), frequency_hz);
+    out.objective = at_x(last);
+    out.max_violation = max_violation;
+    return out;
+  };
+  auto near_answer = [&] { return answer(near_x, near_rows, near_violation); };
   for (int it = 0; it < max_iterations; ++it) {
     for (const Eigen::VectorXd& k : known_x)
       if ((x - k).lpNorm<Eigen::Infinity>() < kKnownDistance)
@@ -1273,6 +1301,8 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
       theta *= 0.5;
     }
     if (!qp) return no_solution("the quadratic subproblem: " + inconsistent);
+    qp_rows.clear();
+    for (const Eigen::Index r : qp->active) qp_rows.push_back(rows[static_cast<std::size_t>(r)]);
     d = d_p;
     d.noalias() += z.lazyProduct(qp->x);
     // Multipliers in all_constraints' order (the rows dropped have none), and the equalities'
@@ -1296,34 +1326,19 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
     // off the constraints (where it converges, the violation falls faster than that).
     violations.push_back(viol);
     if (it >= 4 && viol > 1e-6 && viol > 0.9 * violations[static_cast<std::size_t>(it - 4)]) {
-      if (near) return *near;
+      if (near) return near_answer();
       return no_solution("SQP stalled at violation " + format_number(viol));
     }
-    // The QP's active inequalities (limits, then partial sums in all_constraints' order).
-    auto record_active = [&] {
-      out.active_limits.clear();
-      out.active_sums.clear();
-      for (const Eigen::Index r : qp->active) {
-        const Eigen::Index row = rows[static_cast<std::size_t>(r)];
-        if (row < kl) {
-          out.active_limits.push_back(static_cast<std::size_t>(row));
-        } else if (problem.peak && row < kl + 2 * static_cast<Eigen::Index>(ev.n - 1)) {
-          const Eigen::Index j = (row - kl) / 2;
-          out.active_sums.push_back(
-              {static_cast<std::size_t>(j), (row - kl) % 2 == 0 ? 1.0 : -1.0, *problem.peak});
-        }
-      }
-    };
-    // The run's answer at x (converged).
-    auto converged = [&] {
-      record_active();
-      out.state = unpack_state(eqp, ev.full(x.data()), frequency_hz);
-      out.objective = x(last);
-      out.max_violation = std::max(0.0, violation(at));
-      return out;
+    // The run's answer at x (converged), and x kept as the nearly converged fallback.
+    auto converged = [&] { return answer(x, qp_rows, std::max(0.0, violation(at))); };
+    auto keep_near = [&] {
+      near_x = x;
+      near_rows = qp_rows;
+      near_violation = std::max(0.0, violation(at));
+      near = true;
     };
     if (step_size <= 1e-9 && violation(at) <= 1e-10) return converged();
-    if (step_size <= kNearStep && violation(at) <= kNearViolation) near = converged();
+    if (step_size <= kNearStep && violation(at) <= kNearViolation) keep_near();
     rho = std::max(
         rho, 1.5 * std::max(nu.lpNorm<Eigen::Infinity>(), lambda.lpNorm<Eigen::Infinity>()) + 1e-3);
     // The step held to `radius` (kMaxStep, halved to what the last line search took when it
@@ -1376,7 +1391,7 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
       }
     }
     if (!accepted) {
-      if (near) return *near;
+      if (near) return near_answer();
       return no_solution("the line search on the merit function failed");
     }
     radius = taken == 1.0 ? std::min(kMaxStep, 2.0 * radius) : taken * d.lpNorm<Eigen::Infinity>();
@@ -1384,7 +1399,7 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
     // poor there): given up after three in a row.
     crawling = taken <= 1.0 / 16 ? crawling + 1 : 0;
     if (crawling >= 3) {
-      if (near) return *near;
+      if (near) return near_answer();
       return no_solution("SQP crawls (three steps in a row cut to 1/16 or less)");
     }
     // A full step below 1e-6 onto a point that meets the constraints to 1e-10 converged: the
@@ -1394,13 +1409,14 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
     // unchanged; the caller's settle on the active set polishes the point further).
     if (taken == 1.0 && held_to == 1.0 && step_size <= 1e-6 && violation(at) <= 1e-10)
       return converged();
+    // The point a full step reached, nearly converged, is the fallback too.
+    if (taken == 1.0 && held_to == 1.0 && step_size <= kNearStep && violation(at) <= kNearViolation)
+      keep_near();
     curved_mu.head(ke) = nu;
     for (Eigen::Index j = 0; j < kl; ++j) curved_mu(ke + j) = lambda(j);
-    record_active();
-    held_rows.clear();
-    for (const Eigen::Index r : qp->active) held_rows.push_back(rows[static_cast<std::size_t>(r)]);
+    held_rows = qp_rows;
   }
-  if (near) return *near;
+  if (near) return near_answer();
   return no_solution("SQP did not converge in " + std::to_string(max_iterations) + " iterations");
 }
 

@@ -72,6 +72,31 @@ TEST(Sqp, ReachesTheTimeOptimalNegativeShapers) {
   }
 }
 
+TEST(Sqp, AnswersWithTheLastNearlyConvergedIterateWhenCutShort) {
+  // A run that fails after an iterate came within a step of 1e-3 and a violation of 1e-6 of
+  // converging answers with that iterate (the caller settles and verifies it); one that never
+  // came so near has no answer. Cut short by max_iterations: the last iterations before
+  // convergence give the near point, close to the converged answer; the first give none.
+  const auto zvd = qs::solve_negative(qs::NegativeKind::kZvd, 1.0, 0.05, 1.0);
+  ASSERT_TRUE(zvd.has_value()) << zvd.error().reason;
+  const qs::ConstrainedProblem c = negative_problem(5, 1, 1.0);
+  const qs::SquareState start = perturbed(zvd->sequence, 1.1, 0.9);
+  const auto full = qs::solve_min_length_sqp(c, 1.0, 0.05, start);
+  ASSERT_TRUE(full.has_value()) << full.error().reason;
+  ASSERT_GE(full->iterations, 4);
+  const auto cut = qs::solve_min_length_sqp(c, 1.0, 0.05, start, full->iterations - 1);
+  ASSERT_TRUE(cut.has_value()) << cut.error().reason;
+  EXPECT_LE(cut->max_violation, 1e-6);
+  for (std::size_t i = 0; i < 5; ++i) {
+    EXPECT_NEAR(cut->state.impulses[i].time_s, full->state.impulses[i].time_s, 1e-3);
+    EXPECT_NEAR(cut->state.impulses[i].amplitude, full->state.impulses[i].amplitude, 1e-3);
+  }
+  const auto early = qs::solve_min_length_sqp(c, 1.0, 0.05, start, 1);
+  ASSERT_FALSE(early.has_value());
+  EXPECT_NE(early.error().reason.find("did not converge"), std::string::npos)
+      << early.error().reason;
+}
+
 TEST(Sqp, StopsNearAKnownPoint) {
   // A second start that falls into a first's basin stops there ("reaches a known point"), and
   // one that stays longer than a known point near the constraints gives up; a longer known
