@@ -45,7 +45,7 @@ Expected<DenseQpSolution> dense_qp_core(const Eigen::MatrixXd& g, const Eigen::V
   const auto mm = static_cast<std::size_t>(m), kk = static_cast<std::size_t>(most);
   thread_local std::vector<double> nn, wn, gn, b, scale, x, z, u, r, gram, t, li, inv_g;
   thread_local std::vector<Eigen::Index> act;
-  thread_local std::vector<char> held;
+  thread_local std::vector<char> held, ready;
   nn.resize(kk * mm);
   wn.resize(kk * mm);
   gn.resize(kk * mm);
@@ -59,6 +59,7 @@ Expected<DenseQpSolution> dense_qp_core(const Eigen::MatrixXd& g, const Eigen::V
   inv_g.resize(kk);
   t.resize(mm);
   held.assign(kk, 0);
+  ready.assign(kk, 0);
   auto dot = [m](const double* p, const double* q) {
     double s = 0.0;
     for (Eigen::Index i = 0; i < m; ++i) s += p[i] * q[i];
@@ -104,10 +105,17 @@ Expected<DenseQpSolution> dense_qp_core(const Eigen::MatrixXd& g, const Eigen::V
     for (Eigen::Index i = 0; i < m; ++i) n[i] *= inv_sc;
     scale[static_cast<std::size_t>(c)] = sc;
     b[static_cast<std::size_t>(c)] = bc * inv_sc;
-    double* w = &wn[static_cast<std::size_t>(c) * mm];
-    lower_solve(n, w);
-    upper_solve(w, &gn[static_cast<std::size_t>(c) * mm]);
   }
+  // A constraint's w and G^-1 n, formed when it is first taken up (the slacks need only n and
+  // b, and most of the SQP's rows are never violated on the way: their solves were a third of
+  // the QP's time).
+  auto prepare = [&](Eigen::Index c) {
+    if (ready[static_cast<std::size_t>(c)]) return;
+    double* w = &wn[static_cast<std::size_t>(c) * mm];
+    lower_solve(&nn[static_cast<std::size_t>(c) * mm], w);
+    upper_solve(w, &gn[static_cast<std::size_t>(c) * mm]);
+    ready[static_cast<std::size_t>(c)] = 1;
+  };
   auto n_of = [&](Eigen::Index c) { return &nn[static_cast<std::size_t>(c) * mm]; };
   auto w_of = [&](Eigen::Index c) { return &wn[static_cast<std::size_t>(c) * mm]; };
   auto gn_of = [&](Eigen::Index c) { return &gn[static_cast<std::size_t>(c) * mm]; };
@@ -125,6 +133,7 @@ Expected<DenseQpSolution> dense_qp_core(const Eigen::MatrixXd& g, const Eigen::V
   // z = H n_p (the primal step) and r = N* n_p (the dual step) for the active set's N:
   // N* = (N^T G^-1 N)^-1 N^T G^-1 and H = G^-1 - G^-1 N N*.
   auto directions = [&](Eigen::Index p) {
+    prepare(p);
     const double* gp = gn_of(p);
     for (std::size_t i = 0; i < mm; ++i) z[i] = gp[i];
     if (q == 0) return;
