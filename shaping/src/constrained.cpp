@@ -1149,6 +1149,14 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
       if (std::isfinite(a.ineq(i))) v += std::max(0.0, a.ineq(i));
     return v;
   };
+  // A start near a known point ends before its rows are evaluated (the loop checks each
+  // iterate the same way).
+  auto near_known = [&] {
+    for (const Eigen::VectorXd& k : known_x)
+      if ((x - k).lpNorm<Eigen::Infinity>() < kKnownDistance) return true;
+    return false;
+  };
+  if (near_known()) return no_solution("reaches a known point");
   AllConstraints at = all_constraints(ev, x, bounds);
   AllConstraints trial, corrected;  // the line search's points (storage kept; swapped into at)
   ++out.evaluations;
@@ -1210,9 +1218,7 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
   };
   auto near_answer = [&] { return answer(near_x, near_rows, near_violation); };
   for (int it = 0; it < max_iterations; ++it) {
-    for (const Eigen::VectorXd& k : known_x)
-      if ((x - k).lpNorm<Eigen::Infinity>() < kKnownDistance)
-        return no_solution("reaches a known point");
+    if (near_known()) return no_solution("reaches a known point");
     ++out.iterations;
     // The Lagrangian's Hessian W at x (none before the first multipliers).
     if (it == 0) {
