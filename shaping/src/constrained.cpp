@@ -1103,13 +1103,6 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
   if (ke >= m)
     fail_input(kWhere, "the problem has " + std::to_string(ke) + " equality constraints for " +
                            std::to_string(m) + " unknowns; minimum length needs fewer");
-  // The rows whose curvature the Lagrangian carries (the equalities and the limits, in
-  // ActiveRows' order and form); partial sums, ordered times and bounds are linear.
-  ActiveSetProblem curved;
-  curved.equalities = eqp;
-  curved.at_level = problem.limits;
-  ActiveRows ar = rows_of(curved, zeta);
-
   std::vector<Eigen::VectorXd> known_x;  // the known points, packed
   for (const SquareState& k : known) {
     const std::vector<double> z = pack_state(eqp, k, frequency_hz);
@@ -1149,14 +1142,21 @@ Expected<SqpSolution> solve_min_length_sqp(const ConstrainedProblem& problem, do
       if (std::isfinite(a.ineq(i))) v += std::max(0.0, a.ineq(i));
     return v;
   };
-  // A start near a known point ends before its rows are evaluated (the loop checks each
-  // iterate the same way).
+  // A start near a known point ends before its rows are set up and evaluated (the loop checks
+  // each iterate the same way).
   auto near_known = [&] {
     for (const Eigen::VectorXd& k : known_x)
       if ((x - k).lpNorm<Eigen::Infinity>() < kKnownDistance) return true;
     return false;
   };
   if (near_known()) return no_solution("reaches a known point");
+  // The rows whose curvature the Lagrangian carries (the equalities and the limits, in
+  // ActiveRows' order and form); partial sums, ordered times and bounds are linear.
+  ActiveSetProblem curved;
+  curved.equalities = eqp;
+  curved.at_level = problem.limits;
+  ActiveRows ar = rows_of(curved, zeta);
+
   AllConstraints at = all_constraints(ev, x, bounds);
   AllConstraints trial, corrected;  // the line search's points (storage kept; swapped into at)
   ++out.evaluations;
