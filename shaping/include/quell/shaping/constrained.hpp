@@ -196,10 +196,13 @@ struct SqpSolution {
 /// quadratically near a regular minimum (typically 5 to 12 iterations from a negative
 /// shaper's unlimited solution). Converged when the step is below 1e-9 and the violation below
 /// 1e-10, or after a full step below 1e-6 onto a point with the violation below 1e-10 (the next
-/// step, quadratically smaller, would only confirm it). No solution when a subproblem stays
-/// inconsistent, the line search fails, three steps in a row are cut to 1/16 or less, the violation
-/// (above 1e-6) falls by under 10 % in four iterations, or `max_iterations` pass. A local method,
-/// like SLSQP: the caller verifies the point (and may settle it on the returned active set).
+/// step, quadratically smaller, would only confirm it). When the line search fails, three steps
+/// in a row are cut to 1/16 or less, the violation (above 1e-6) falls by under 10 % in four
+/// iterations, or `max_iterations` pass: the last nearly converged iterate (one with a step of at
+/// most 1e-3 and a violation of at most 1e-6, before or after a full step) if there was one, its
+/// max_violation saying how near, otherwise no solution; no solution too when a subproblem stays
+/// inconsistent. A local method, like SLSQP: the caller verifies the point (and may settle it on
+/// the returned active set).
 /// `known`: points other starts reached (states of the same problem); an iterate (the start
 /// included) within 0.3 of one of them (packed unknowns, infinity norm) ends the run with no
 /// solution ("reaches a known point"), as a second start in a first's basin adds nothing; so do
