@@ -1,6 +1,7 @@
 #include "quell/shaping/dense_qp.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -140,11 +141,14 @@ Expected<DenseQpSolution> dense_qp_core(const Eigen::MatrixXd& g, const Eigen::V
     const auto qq = static_cast<std::size_t>(q);
     // The Gram matrix W_A^T W_A (lower triangle, row-major q x q) and W_A^T w_p.
     const double* wp = w_of(p);
-    for (std::size_t i = 0; i < qq; ++i) {
-      const double* wi = w_of(act[i]);
-      r[i] = dot(wi, wp);
-      for (std::size_t j = 0; j <= i; ++j) gram[i * qq + j] = dot(wi, w_of(act[j]));
-    }
+    auto fill = [&] {
+      for (std::size_t i = 0; i < qq; ++i) {
+        const double* wi = w_of(act[i]);
+        r[i] = dot(wi, wp);
+        for (std::size_t j = 0; j <= i; ++j) gram[i * qq + j] = dot(wi, w_of(act[j]));
+      }
+    };
+    fill();
     // Cholesky in place: the Gram matrix of independent normals is positive definite; LDLT
     // takes over where rounding on nearly dependent ones spoils that.
     bool pd = true;
@@ -176,16 +180,11 @@ Expected<DenseQpSolution> dense_qp_core(const Eigen::MatrixXd& g, const Eigen::V
         r[i] = s * inv_g[i];
       }
     } else {
-      Eigen::MatrixXd full(q, q);
-      Eigen::VectorXd rhs(q);
-      for (std::size_t i = 0; i < qq; ++i) {
-        const double* wi = w_of(act[i]);
-        rhs(static_cast<Eigen::Index>(i)) = dot(wi, wp);
-        for (std::size_t j = 0; j <= i; ++j)
-          full(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = dot(wi, w_of(act[j]));
-      }
-      const Eigen::VectorXd sol = full.selfadjointView<Eigen::Lower>().ldlt().solve(rhs);
-      for (std::size_t i = 0; i < qq; ++i) r[i] = sol(static_cast<Eigen::Index>(i));
+      fill();  // the factorisation overwrote it
+      using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+      const Eigen::Map<const RowMajor> full(gram.data(), q, q);
+      Eigen::Map<Eigen::VectorXd> rq(r.data(), q);
+      rq = full.selfadjointView<Eigen::Lower>().ldlt().solve(Eigen::VectorXd(rq));
     }
     for (std::size_t i = 0; i < qq; ++i) {
       const double* gi = gn_of(act[i]);
@@ -206,8 +205,9 @@ Expected<DenseQpSolution> dense_qp_core(const Eigen::MatrixXd& g, const Eigen::V
     for (std::size_t i = 0; i < mm; ++i) v = std::max(v, std::abs(x[i]));
     return v;
   };
-  auto step = [&](double s) {  // x += s z, u -= s r (active part)
-    for (std::size_t i = 0; i < mm; ++i) x[i] += s * z[i];
+  auto step = [&](double s, bool primal) {  // x += s z (when primal), u -= s r (active part)
+    if (primal)
+      for (std::size_t i = 0; i < mm; ++i) x[i] += s * z[i];
     for (std::size_t i = 0; i < static_cast<std::size_t>(q); ++i) u[i] -= s * r[i];
   };
   const double tol = 1e-11;
@@ -223,7 +223,7 @@ Expected<DenseQpSolution> dense_qp_core(const Eigen::MatrixXd& g, const Eigen::V
       continue;
     }
     const double tp = -s / dot(z.data(), n_of(p));
-    step(tp);
+    step(tp, true);
     join(p, tp);
     ++out.steps;
   }
@@ -265,11 +265,7 @@ Expected<DenseQpSolution> dense_qp_core(const Eigen::MatrixXd& g, const Eigen::V
       const double s = dot(n_of(p), x.data()) - b[static_cast<std::size_t>(p)];
       const double t2 = dep ? std::numeric_limits<double>::infinity() : -s / dot(z.data(), n_of(p));
       const double tt = std::min(t1, t2);
-      if (dep) {
-        for (std::size_t i = 0; i < static_cast<std::size_t>(q); ++i) u[i] -= tt * r[i];
-      } else {
-        step(tt);
-      }
+      step(tt, !dep);
       up += tt;
       if (t2 <= t1) {
         join(p, up);
@@ -326,22 +322,14 @@ Expected<DenseQpSolution> solve_dense_qp(const Eigen::MatrixXd& g, const Eigen::
   require_all_finite(kWhere, "de", de);
   require_all_finite(kWhere, "Ci", ci);
   require_all_finite(kWhere, "di", di);
-  switch (m) {
-    case 1:
-      return dense_qp_core<1>(g, a, ce, de, ci, di);
-    case 2:
-      return dense_qp_core<2>(g, a, ce, de, ci, di);
-    case 3:
-      return dense_qp_core<3>(g, a, ce, de, ci, di);
-    case 4:
-      return dense_qp_core<4>(g, a, ce, de, ci, di);
-    case 5:
-      return dense_qp_core<5>(g, a, ce, de, ci, di);
-    case 6:
-      return dense_qp_core<6>(g, a, ce, de, ci, di);
-    default:
-      return dense_qp_core<0>(g, a, ce, de, ci, di);
-  }
+  using Core = Expected<DenseQpSolution> (*)(const Eigen::MatrixXd&, const Eigen::VectorXd&,
+                                             const Eigen::MatrixXd&, const Eigen::VectorXd&,
+                                             const Eigen::MatrixXd&, const Eigen::VectorXd&);
+  // The method unrolled for 1 to 6 unknowns (index m), for any size at index 0.
+  constexpr std::array<Core, 7> kCores{dense_qp_core<0>, dense_qp_core<1>, dense_qp_core<2>,
+                                       dense_qp_core<3>, dense_qp_core<4>, dense_qp_core<5>,
+                                       dense_qp_core<6>};
+  return kCores[static_cast<std::size_t>(m < 7 ? m : 0)](g, a, ce, de, ci, di);
 }
 
 }  // namespace quell::shaping

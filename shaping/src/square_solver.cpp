@@ -63,8 +63,9 @@ struct Layout {
 };
 
 // Each impulse's lambda_i = -zeta_m (tau_n - tau_i) + i q tau_i (q = sqrt(1 - zeta_m^2)) and
-// E_i = exp(lambda_i r) at a ratio r for a mode's damping zeta_m: the one formula of the rows'
-// and the Hessians' exponentials. The last few sets are kept per thread and returned again for
+// E_i = exp(lambda_i r) at a ratio r for a mode's damping zeta_m: the one formula of the
+// Jacobians' and the Hessians' exponentials (residuals() keeps its own, as the cheaper
+// evaluation and the cross-check). The last few sets are kept per thread and returned again for
 // the same times, ratio and damping (the same values, so a caller cannot tell): a Hessian
 // follows the rows at the same point, and its exponentials were a third of a limited negative
 // EI design's sine-cosine pairs. Valid until the next call.
