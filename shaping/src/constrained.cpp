@@ -1,6 +1,7 @@
 #include "quell/shaping/constrained.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -608,10 +609,13 @@ struct OrthogonalFactor {
   Eigen::VectorXd scale;
   Eigen::Index k = 0, m = 0;
 
-  // H = I - s u u^T applied to the column y (both from row c on, len entries); the sum in two
-  // chains of additions (q1 and q1t apply the reflections one after another to one vector,
-  // where a single chain's latency was most of their time).
-  static void reflect(const double* u, double s, double* y, Eigen::Index len) {
+  // H = I - s u u^T applied to a whole column y of `rows` entries (u is zero above its first
+  // row, so the sums and updates are those of the rows from it on); the sum in two chains of
+  // additions (q1 and q1t apply the reflections one after another to one vector, where a
+  // single chain's latency was most of their time). With ROWS > 0 the loops unroll.
+  template <int ROWS>
+  static void reflect(const double* u, double s, double* y, Eigen::Index rows) {
+    const Eigen::Index len = ROWS > 0 ? ROWS : rows;
     double d0 = 0.0, d1 = 0.0;
     Eigen::Index i = 0;
     for (; i + 1 < len; i += 2) {
@@ -623,9 +627,7 @@ struct OrthogonalFactor {
     for (i = 0; i < len; ++i) y[i] -= f * u[i];
   }
 
-  // The factorisation for m = M columns of J when M > 0, else j.cols(). The reflections are
-  // applied over whole columns (v is zero above each vector's first row, so the sums and
-  // updates are exactly those of the rows from it on), and with M known the loops unroll.
+  // The factorisation for m = M columns of J when M > 0 (unrolled), else j.cols().
   template <int M>
   void factor_sized(const RowMatrix& j) {
     k = j.rows();
@@ -633,12 +635,6 @@ struct OrthogonalFactor {
     a = j.transpose();
     v.setZero(m, k);
     scale.resize(k);
-    auto whole = [this](const double* u, double s, double* y) {
-      double dot = 0.0;
-      for (Eigen::Index i = 0; i < (M > 0 ? M : m); ++i) dot += u[i] * y[i];
-      const double f = s * dot;
-      for (Eigen::Index i = 0; i < (M > 0 ? M : m); ++i) y[i] -= f * u[i];
-    };
     for (Eigen::Index c = 0; c < k; ++c) {
       const Eigen::Index len = m - c;
       const double* x = &a(c, c);
@@ -653,41 +649,38 @@ struct OrthogonalFactor {
       double uu = 0.0;
       for (Eigen::Index i = 0; i < len; ++i) uu += u[i] * u[i];
       scale(c) = uu > 0.0 ? 2.0 / uu : 0.0;  // no reflection for a zero column
-      for (Eigen::Index col = c; col < k; ++col) whole(&v(0, c), scale(c), &a(0, col));
+      for (Eigen::Index col = c; col < k; ++col) reflect<M>(&v(0, c), scale(c), &a(0, col), m);
     }
     r = a.topRows(k).triangularView<Eigen::Upper>();
     // Z = Q [0; I]: each unit column reflected, the last reflection first.
     z.setZero(m, m - k);
     for (Eigen::Index col = 0; col < m - k; ++col) z(k + col, col) = 1.0;
     for (Eigen::Index c = k - 1; c >= 0; --c)
-      for (Eigen::Index col = 0; col < m - k; ++col) whole(&v(0, c), scale(c), &z(0, col));
+      for (Eigen::Index col = 0; col < m - k; ++col) reflect<M>(&v(0, c), scale(c), &z(0, col), m);
   }
   void factor(const RowMatrix& j) {
-    switch (j.cols()) {
-      case 5:
-        return factor_sized<5>(j);
-      case 7:
-        return factor_sized<7>(j);
-      case 9:
-        return factor_sized<9>(j);
-      case 11:
-        return factor_sized<11>(j);
-      case 13:
-        return factor_sized<13>(j);
-      default:
-        return factor_sized<0>(j);
-    }
+    using Sized = void (OrthogonalFactor::*)(const RowMatrix&);
+    // The SQP's and active-set solvers' sizes (negative ZV, ZVD, EI, SI and FS designs).
+    constexpr std::array<std::pair<Eigen::Index, Sized>, 5> kSized{
+        {{5, &OrthogonalFactor::factor_sized<5>},
+         {7, &OrthogonalFactor::factor_sized<7>},
+         {9, &OrthogonalFactor::factor_sized<9>},
+         {11, &OrthogonalFactor::factor_sized<11>},
+         {13, &OrthogonalFactor::factor_sized<13>}}};
+    for (const auto& [cols, sized] : kSized)
+      if (j.cols() == cols) return (this->*sized)(j);
+    factor_sized<0>(j);
   }
   // out = Q_1 w = Q [w; 0] (w: k entries).
   void q1(const Eigen::VectorXd& w, Eigen::VectorXd& out) const {
     out.setZero(m);
     out.head(k) = w;
-    for (Eigen::Index c = k - 1; c >= 0; --c) reflect(&v(c, c), scale(c), &out(c), m - c);
+    for (Eigen::Index c = k - 1; c >= 0; --c) reflect<0>(&v(0, c), scale(c), out.data(), m);
   }
   // out = Q_1^T y (k entries): the first k of Q^T y, the first reflection first.
   void q1t(const Eigen::VectorXd& y, Eigen::VectorXd& out, Eigen::VectorXd& work) const {
     work = y;
-    for (Eigen::Index c = 0; c < k; ++c) reflect(&v(c, c), scale(c), &work(c), m - c);
+    for (Eigen::Index c = 0; c < k; ++c) reflect<0>(&v(0, c), scale(c), work.data(), m);
     out = work.head(k);
   }
 };

@@ -84,9 +84,9 @@ TEST(SiTable, EveryNodeIsTheColdFastPathOrSettlesItself) {
         }
       }
   EXPECT_EQ(mismatched, 0);
-  // At generation: 2024 cold answers, 647 continued; the other 289 nodes have no fast answer.
-  EXPECT_EQ(cold_answers, 2024);
-  EXPECT_EQ(continued, 647);
+  // At generation: 2020 cold answers, 651 continued; the other 289 nodes have no fast answer.
+  EXPECT_EQ(cold_answers, 2020);
+  EXPECT_EQ(continued, 651);
 }
 
 TEST(SiTable, ContinuedNodesAreNoLongerThanSlsqp) {
